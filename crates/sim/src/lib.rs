@@ -1,0 +1,4 @@
+//! The world side of trisearch: the rapier2d world built from a validated World,
+//! differential-drive bodies, sensors with noise, the radio medium, faults, the lockstep
+//! scheduler running each robot's controller on its own thread, the recorder and the
+//! ground-truth metrics.

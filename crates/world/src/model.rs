@@ -1,0 +1,62 @@
+//! The validated world: what the simulator and the reports consume.
+//!
+//! A [`World`] is only ever built from a [`crate::spec::WorldFile`] that passed validation,
+//! so every invariant listed on its fields holds.
+
+use nalgebra::Point2;
+
+pub use crate::spec::{FaultsSpec, Mission, RadioSpec, RobotSpec};
+
+/// A point in world coordinates, metres.
+pub type Point = Point2<f64>;
+
+/// A simple polygon, counter-clockwise after validation, implicitly closed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Polygon {
+    pub vertices: Vec<Point>,
+}
+
+/// An obstacle inside (or crossing) the region.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Obstacle {
+    Polygon(Polygon),
+    Circle { center: Point, radius_m: f64 },
+}
+
+/// A robot's start pose in world coordinates. Heading in radians, counter-clockwise from +x.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pose {
+    pub x_m: f64,
+    pub y_m: f64,
+    pub heading_rad: f64,
+}
+
+/// A validated world.
+#[derive(Debug, Clone)]
+pub struct World {
+    pub name: String,
+    pub description: Option<String>,
+    /// Outer boundary, counter-clockwise, simple, positive area.
+    pub region: Polygon,
+    pub obstacles: Vec<Obstacle>,
+    /// Start poses, resolved (random placement already drawn from `seed`); at least one.
+    pub robot_poses: Vec<Pose>,
+    /// Target points, all in free space.
+    pub targets: Vec<Point>,
+    pub mission: Mission,
+    /// Triangle side r.
+    pub grid_side_m: f64,
+    /// Communication range r_c.
+    pub comm_range_m: f64,
+    /// Target sensing range r_s (default r/√3).
+    pub sensing_range_m: f64,
+    pub max_speed_m_s: f64,
+    pub time_limit_s: f64,
+    pub seed: u64,
+    /// Robot body, drive and sensor model (Pioneer 3DX defaults).
+    pub robot: RobotSpec,
+    /// Radio medium model.
+    pub radio: RadioSpec,
+    /// Fault injection plan.
+    pub faults: FaultsSpec,
+}
