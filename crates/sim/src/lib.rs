@@ -2,3 +2,5 @@
 //! differential-drive bodies, sensors with noise, the radio medium, faults, the lockstep
 //! scheduler running each robot's controller on its own thread, the recorder and the
 //! ground-truth metrics.
+
+pub mod radio;
