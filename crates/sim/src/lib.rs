@@ -4,3 +4,7 @@
 //! ground-truth metrics.
 
 pub mod radio;
+pub mod error;
+pub mod scheduler;
+
+pub use error::SimError;

@@ -1,0 +1,199 @@
+//! Robot threads: a thousand start, run and stop cleanly; a panicking controller is
+//! contained; replies come back in robot-id order whatever the thread timing.
+
+use trisearch_control::{
+    Command, Controller, ControllerContext, MissionKind, Observation, Outgoing, Received, Reply,
+};
+use trisearch_sim::scheduler::agents::{AgentOptions, AgentPool, Outcome};
+
+fn context(id: u32) -> ControllerContext {
+    ControllerContext {
+        id,
+        seed: u64::from(id),
+        tick_s: 0.1,
+        radius_m: 0.25,
+        wheel_base_m: 0.33,
+        max_speed_m_s: 0.4,
+        max_turn_rate_rad_s: 1.7,
+        sonar_min_range_m: 0.1,
+        sonar_max_range_m: 5.0,
+        comm_range_m: 10.0,
+        grid_side_m: 2.0,
+        sensing_range_m: 1.15,
+        mission: MissionKind::Explore,
+        targets_total: 0,
+    }
+}
+
+/// Counts its ticks and echoes (id, tick, count, inbox size) so the test can check that each
+/// reply is the right robot's answer to the right request.
+struct Echo {
+    id: u32,
+    steps: u64,
+}
+
+impl Controller for Echo {
+    fn step(&mut self, observation: &Observation, inbox: &[Received]) -> Reply {
+        self.steps += 1;
+        if self.id == 1 && observation.tick == 5 {
+            panic!("robot 1 trips over its own wheels");
+        }
+        let mut payload = Vec::new();
+        payload.extend_from_slice(&self.id.to_le_bytes());
+        payload.extend_from_slice(&observation.tick.to_le_bytes());
+        payload.extend_from_slice(&self.steps.to_le_bytes());
+        payload.extend_from_slice(&(inbox.len() as u64).to_le_bytes());
+        Reply {
+            command: Command {
+                linear_m_s: f64::from(self.id),
+                angular_rad_s: observation.tick as f64,
+            },
+            outbox: vec![Outgoing { payload }],
+        }
+    }
+}
+
+fn echo(context: &ControllerContext) -> Box<dyn Controller> {
+    Box::new(Echo {
+        id: context.id,
+        steps: 0,
+    })
+}
+
+fn work(robots: u32, tick: u64) -> Vec<Option<(Observation, Vec<Received>)>> {
+    (0..robots)
+        .map(|id| {
+            let observation = Observation {
+                tick,
+                tick_s: 0.1,
+                ..Observation::default()
+            };
+            let inbox = (0..id % 3)
+                .map(|k| Received {
+                    from: k,
+                    payload: vec![1],
+                })
+                .collect();
+            Some((observation, inbox))
+        })
+        .collect()
+}
+
+fn check_echo(outcomes: &[Outcome], tick: u64, skip: Option<u32>) {
+    for (id, outcome) in outcomes.iter().enumerate() {
+        if Some(id as u32) == skip {
+            continue;
+        }
+        let Outcome::Stepped(reply) = outcome else {
+            panic!("robot {id} at tick {tick}: {outcome:?}");
+        };
+        assert_eq!(reply.command.linear_m_s, id as f64, "reply order at tick {tick}");
+        assert_eq!(reply.command.angular_rad_s, tick as f64);
+        let payload = &reply.outbox[0].payload;
+        let steps = u64::from_le_bytes(payload[12..20].try_into().expect("8 bytes"));
+        assert_eq!(steps, tick + 1, "robot {id} kept its own state");
+        let inbox = u64::from_le_bytes(payload[20..28].try_into().expect("8 bytes"));
+        assert_eq!(inbox, u64::from(id as u32 % 3), "robot {id} got its own inbox");
+    }
+}
+
+#[test]
+fn a_thousand_robot_threads_run_100_ticks_and_stop() {
+    let robots = 1000;
+    let mut pool = AgentPool::spawn(
+        |c| {
+            // Robot 1's panic belongs to the other test.
+            Box::new(Echo {
+                id: c.id + 10_000,
+                steps: 0,
+            })
+        },
+        (0..robots).map(context).collect(),
+        AgentOptions::default(),
+    )
+    .expect("threads start");
+    assert_eq!(pool.len(), 1000);
+    for tick in 0..100 {
+        let outcomes = pool.step(work(robots, tick)).expect("tick runs");
+        assert_eq!(outcomes.len(), 1000);
+        for (id, outcome) in outcomes.iter().enumerate() {
+            let Outcome::Stepped(reply) = outcome else {
+                panic!("robot {id} at tick {tick}: {outcome:?}");
+            };
+            assert_eq!(reply.command.linear_m_s, (id + 10_000) as f64);
+        }
+    }
+    drop(pool); // joins every thread; the test would hang here if one did not stop
+}
+
+#[test]
+fn a_panicking_controller_is_contained() {
+    let robots = 4;
+    let mut pool = AgentPool::spawn(
+        echo,
+        (0..robots).map(context).collect(),
+        AgentOptions::default(),
+    )
+    .expect("threads start");
+    for tick in 0..5 {
+        check_echo(&pool.step(work(robots, tick)).expect("tick"), tick, None);
+    }
+    let outcomes = pool.step(work(robots, 5)).expect("tick 5 survives the panic");
+    match &outcomes[1] {
+        Outcome::Panicked(message) => assert!(message.contains("trips over its own wheels")),
+        other => panic!("expected robot 1 to fail, got {other:?}"),
+    }
+    assert!(!pool.is_running(1));
+    check_echo(&outcomes, 5, Some(1));
+    for tick in 6..20 {
+        let outcomes = pool.step(work(robots, tick)).expect("run goes on");
+        assert_eq!(outcomes[1], Outcome::Skipped);
+        check_echo(&outcomes, tick, Some(1));
+    }
+}
+
+#[test]
+fn replies_are_in_id_order_under_timing_jitter() {
+    let robots = 16;
+    let mut pool = AgentPool::spawn(
+        |c| {
+            Box::new(Echo {
+                id: c.id + 100,
+                steps: 0,
+            })
+        },
+        (0..robots).map(context).collect(),
+        AgentOptions {
+            timing_jitter_us: 300,
+        },
+    )
+    .expect("threads start");
+    for tick in 0..30 {
+        let outcomes = pool.step(work(robots, tick)).expect("tick");
+        for (id, outcome) in outcomes.iter().enumerate() {
+            let Outcome::Stepped(reply) = outcome else {
+                panic!("robot {id}: {outcome:?}");
+            };
+            assert_eq!(reply.command.linear_m_s, (id + 100) as f64);
+        }
+    }
+}
+
+#[test]
+fn halted_robots_are_skipped() {
+    let mut pool = AgentPool::spawn(
+        |c| {
+            Box::new(Echo {
+                id: c.id + 100,
+                steps: 0,
+            })
+        },
+        (0..3).map(context).collect(),
+        AgentOptions::default(),
+    )
+    .expect("threads start");
+    pool.halt(2);
+    let outcomes = pool.step(work(3, 0)).expect("tick");
+    assert!(matches!(outcomes[0], Outcome::Stepped(_)));
+    assert_eq!(outcomes[2], Outcome::Skipped);
+}
