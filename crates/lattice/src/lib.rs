@@ -8,12 +8,14 @@
 //! - [`grid`]: `T[q, θ]`, `C[q, θ](p)` (Definition 3.1, rule (2)), disc queries;
 //! - [`symmetry`]: lattice-equivalent descriptions, canonical forms, re-indexing;
 //! - [`frame`]: rigid frame changes and Remark 3.1's relative pose from range and bearing;
+//! - [`consensus`]: the rule (1) update of θ and q with meaningful representatives;
 //! - [`map`]: the topological map (Definitions 4.1–4.5) as a mergeable join semilattice;
 //! - [`codec`]: the compact binary form of map entries for packets;
 //! - [`path`]: nearest targets (rule (4)) and shortest routes over the map graph.
 
 pub mod angle;
 pub mod codec;
+pub mod consensus;
 pub mod frame;
 pub mod grid;
 pub mod index;
@@ -29,6 +31,7 @@ pub use codec::{
     DecodeError, decode_entries, decode_entries_prefix, encode_entries, encode_entries_into,
     encode_map,
 };
+pub use consensus::OriginAveraging;
 pub use frame::{Frame2, odometry_frame_from_neighbour, relative_frame_from_range_bearing};
 pub use grid::{Grid, GridError};
 pub use index::{DIRECTIONS, VertexIndex};

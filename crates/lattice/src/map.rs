@@ -337,6 +337,13 @@ impl TopoMap {
         self.join_entries(other.iter().map(|(idx, r)| (idx, *r)))
     }
 
+    /// The same content under other vertex names (after re-expressing the grid, see
+    /// [`crate::Grid::reexpressed_near`]). The result's change log starts afresh with every
+    /// vertex changed, so a following [`TopoMap::delta_since`]`(0)` lists the whole map.
+    pub fn reindexed(&self, rename: &crate::IndexMap) -> TopoMap {
+        TopoMap::from_entries(self.iter().map(|(idx, r)| (rename.apply(idx), *r)))
+    }
+
     /// The local change counter: increases by one with every change. Remember it after a
     /// broadcast and pass it to [`TopoMap::delta_since`] before the next.
     pub fn version(&self) -> u64 {

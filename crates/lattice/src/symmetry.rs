@@ -59,6 +59,44 @@ impl Grid {
         }
     }
 
+    /// The same lattice re-described with its origin at the vertex nearest to `origin_near`
+    /// and its angle the representative nearest to `angle_near_rad`, together with the
+    /// exact map from the old vertex names to the new ones.
+    ///
+    /// This is how a robot adopts a neighbour's naming after stage 1: convert the
+    /// neighbour's grid into one's own frame ([`Grid::transformed`] with
+    /// [`crate::odometry_frame_from_neighbour`]) and re-express one's own grid near its
+    /// origin and angle. Because both the origin and the angle snap to one's own lattice,
+    /// measurement errors below r/2 and 30° do not change the result, and the same vertex
+    /// gets the same name on both robots. The neighbour should send its grid with the
+    /// origin near itself ([`Grid::with_origin_near`] its own position), so that an angle
+    /// error of the relative pose has a short lever arm. Apply the map to one's topological map with
+    /// [`crate::TopoMap::reindexed`].
+    pub fn reexpressed_near(
+        &self,
+        origin_near: Point2<f64>,
+        angle_near_rad: f64,
+    ) -> (Grid, IndexMap) {
+        let new_origin = self.nearest_vertex(origin_near);
+        let steps = symmetry_steps_toward(self.angle_rad, angle_near_rad);
+        let grid = Grid {
+            origin: self.point(new_origin),
+            angle_rad: self.angle_rad + steps as f64 * crate::angle::SYMMETRY_RAD,
+            side_m: self.side_m,
+        };
+        // The old `a` points at θ_new − steps·60°, i.e. along the new direction −steps.
+        let rotation_sixths = (-steps).rem_euclid(6) as u8;
+        let rotate = IndexMap {
+            rotation_sixths,
+            offset: VertexIndex::ORIGIN,
+        };
+        let map = IndexMap {
+            rotation_sixths,
+            offset: rotate.apply(VertexIndex::ORIGIN.minus(new_origin)),
+        };
+        (grid, map)
+    }
+
     /// Whether `other` describes (within tolerance) the same vertex set as `self`: equal
     /// sides within `tol_m`, angles equal modulo 60° within `tol_rad`, and `other`'s origin
     /// within `tol_m` of a vertex of `self`.
@@ -183,6 +221,25 @@ mod tests {
         let m = m.unwrap_or(IndexMap::IDENTITY);
         // g's b is the rotated grid's a: index (0, 1) of g is (1, 0) of `rotated`.
         assert_eq!(m.apply(VertexIndex::new(0, 1)), VertexIndex::new(1, 0));
+    }
+
+    #[test]
+    fn reexpressing_renames_exactly() {
+        let g = Grid::new(Point2::new(0.2, 0.1), 0.3, 1.0);
+        let (h, m) = g.reexpressed_near(Point2::new(5.0, -3.0), 0.3 + 2.0 * SYMMETRY_RAD + 0.1);
+        assert!((h.angle_rad - (0.3 + 2.0 * SYMMETRY_RAD)).abs() < 1e-12);
+        assert!(h.same_lattice(&g, 1e-9, 1e-9));
+        for idx in [
+            VertexIndex::new(0, 0),
+            VertexIndex::new(3, -2),
+            VertexIndex::new(-7, 11),
+        ] {
+            assert!((h.point(m.apply(idx)) - g.point(idx)).norm() < 1e-9);
+        }
+        assert_eq!(
+            m.apply(g.nearest_vertex(Point2::new(5.0, -3.0))),
+            VertexIndex::ORIGIN
+        );
     }
 
     #[test]

@@ -196,6 +196,55 @@ proptest! {
     }
 
     #[test]
+    fn reexpressing_keeps_the_lattice_and_renames_exactly(
+        g in grid(), near in point(), angle_near in -10.0..10.0f64, probe in index(300),
+    ) {
+        let (h, rename) = g.reexpressed_near(near, angle_near);
+        prop_assert!(h.same_lattice(&g, 1e-6, 1e-9));
+        prop_assert!((h.angle_rad - angle_near).abs() <= SYMMETRY_RAD / 2.0 + 1e-9);
+        prop_assert!(dist(h.origin, g.nearest_point(near)) < 1e-9);
+        prop_assert!(dist(h.point(rename.apply(probe)), g.point(probe)) < 1e-6);
+    }
+
+    #[test]
+    fn a_robot_adopts_a_neighbours_naming_through_a_noisy_relative_pose(
+        lattice in grid(),
+        a_start in frame(), b_start in frame(),
+        a_pose in frame(), b_offset in (-4.0..4.0f64, -4.0..4.0f64, -3.2..3.2f64),
+        a_desc in (-6i32..6, index(50)), b_desc in (-6i32..6, index(50)),
+        noise in (-0.15..0.15f64, -0.15..0.15f64, -0.02..0.02f64),
+        probe in index(10),
+    ) {
+        let r = lattice.side_m;
+        // World poses of A and B, within a few cells of each other.
+        let a_world = a_start.compose(&a_pose);
+        let b_world = a_world.compose(&Frame2::from_pose(b_offset.0 * r, b_offset.1 * r, b_offset.2));
+        let b_pose = b_start.inverse().compose(&b_world);
+        // Each robot's own description of the common lattice in its odometry frame, with an
+        // arbitrary 60° turn and lattice shift; A sends its grid with the origin near itself.
+        let describe = |start: &Frame2, (k, shift): (i32, VertexIndex)| {
+            let g = lattice.transformed(&start.inverse());
+            Grid { origin: g.point(shift), angle_rad: g.angle_rad + f64::from(k) * SYMMETRY_RAD, ..g }
+        };
+        let a_grid = describe(&a_start, a_desc).with_origin_near(Point2::from(a_pose.translation));
+        let b_grid = describe(&b_start, b_desc);
+        // B's estimate of A's body in B's body frame, with measurement noise.
+        let truth = b_world.inverse().compose(&a_world);
+        let measured = Frame2::new(
+            truth.translation + Vector2::new(noise.0, noise.1) * r,
+            truth.rotation_rad + noise.2,
+        );
+        let b_odom_from_a_odom =
+            trisearch_lattice::odometry_frame_from_neighbour(&b_pose, &measured, &a_pose);
+        let theirs = a_grid.transformed(&b_odom_from_a_odom);
+        let (renamed, _) = b_grid.reexpressed_near(theirs.origin, theirs.angle_rad);
+        // The same name is the same physical vertex for both robots.
+        let a_vertex = a_start.apply_point(a_grid.point(probe));
+        let b_vertex = b_start.apply_point(renamed.point(probe));
+        prop_assert!(dist(a_vertex, b_vertex) < 1e-6, "{:?} vs {:?}", a_vertex, b_vertex);
+    }
+
+    #[test]
     fn origin_representative_is_the_nearest_equivalent_origin(g in grid(), reference in point()) {
         let q = g.origin_representative_near(reference);
         let moved = g.with_origin_near(reference);

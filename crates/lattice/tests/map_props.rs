@@ -3,7 +3,7 @@
 
 use proptest::prelude::*;
 use trisearch_lattice::{
-    ChangeSet, TopoMap, VertexIndex, VertexRecord, decode_entries, decode_entries_prefix,
+    ChangeSet, IndexMap, TopoMap, VertexIndex, VertexRecord, decode_entries, decode_entries_prefix,
     encode_entries, encode_map,
 };
 
@@ -98,6 +98,17 @@ proptest! {
         }
         prop_assert_eq!(merged.changed_since(before), changes.clone());
         prop_assert_eq!(merged.delta_since(before), merged.entries_of(&changes));
+    }
+
+    #[test]
+    fn reindexing_a_map_is_reversible(m in small_map(), rot in 0u8..6, oi in -100i32..100, oj in -100i32..100) {
+        let rename = IndexMap { rotation_sixths: rot, offset: VertexIndex::new(oi, oj) };
+        let there = m.reindexed(&rename);
+        prop_assert_eq!(there.len(), m.len());
+        for (idx, r) in m.iter() {
+            prop_assert_eq!(there.get(rename.apply(idx)), Some(r));
+        }
+        prop_assert_eq!(there.reindexed(&rename.inverse()), m);
     }
 
     #[test]
