@@ -1,6 +1,22 @@
-//! The `trisearch` binary.
+//! The `trisearch` binary: one module per subcommand; this file only dispatches and turns
+//! outcomes into exit codes (0 success, 2 bad input, as clap does for bad flags).
 
-fn main() {
-    eprintln!("trisearch: not built yet");
-    std::process::exit(2);
+mod args;
+mod run;
+mod schema;
+mod validate;
+
+use std::process::ExitCode;
+
+use clap::Parser;
+
+use args::{Cli, Command};
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Validate(args) => validate::main(&args),
+        Command::Schema => schema::main(),
+        Command::Run(args) => run::main(&args),
+    }
 }

@@ -1,9 +1,27 @@
 //! World files for trisearch: the serde types of format v1 (`spec`), the validated
 //! [`World`] every other crate consumes (`model`), and free-space geometry queries.
 //!
-//! This crate knows nothing about physics, robots' controllers or the simulator.
+//! Loading goes bytes → text → JSON → keys → types → meaning ([`load`]); every stage
+//! reports all the problems it finds as [`Diagnostics`] with file, JSON path and
+//! line:column. This crate knows nothing about physics, controllers or the simulator.
 
+mod area;
+pub mod diagnostics;
+mod free_space;
+pub mod geometry;
+mod keys;
+mod load;
 pub mod model;
+mod overrides;
+pub mod placement;
+pub mod schema;
+pub mod spans;
 pub mod spec;
+mod typecheck;
+mod validate;
 
+pub use diagnostics::{Diagnostic, Diagnostics};
+pub use load::{SourceMap, load, load_with, parse_bytes, parse_str, parse_text, read_file};
 pub use model::*;
+pub use overrides::{Overrides, UnknownMission};
+pub use schema::{json_schema, json_schema_string};

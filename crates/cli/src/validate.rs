@@ -1,0 +1,46 @@
+//! `trisearch validate FILE...`: a summary line per good file on stdout, every diagnostic
+//! of each bad file on stderr, exit code 2 when any file is bad.
+
+use std::process::ExitCode;
+
+use trisearch_world::World;
+
+use crate::args::ValidateArgs;
+
+pub fn main(args: &ValidateArgs) -> ExitCode {
+    let overrides = args.overrides.to_overrides();
+    let mut bad = 0;
+    for file in &args.files {
+        match trisearch_world::load_with(file, &overrides) {
+            Ok(world) => println!("{}", summary(&world)),
+            Err(diagnostics) => {
+                bad += 1;
+                eprintln!("{diagnostics}");
+            }
+        }
+    }
+    if bad == 0 {
+        ExitCode::SUCCESS
+    } else {
+        let total = args.files.len();
+        let files = if total == 1 { "file" } else { "files" };
+        eprintln!("trisearch validate: {bad} of {total} {files} invalid");
+        ExitCode::from(2)
+    }
+}
+
+fn plural(count: usize, one: &str, many: &str) -> String {
+    format!("{count} {}", if count == 1 { one } else { many })
+}
+
+/// `ok paper-528: free area 528.1 m², 2 obstacles, 3 robots, ~152 grid vertices`
+pub fn summary(world: &World) -> String {
+    format!(
+        "ok {}: free area {:.1} m², {}, {}, ~{} grid vertices",
+        world.name,
+        world.free_area_m2(),
+        plural(world.obstacles.len(), "obstacle", "obstacles"),
+        plural(world.robot_count(), "robot", "robots"),
+        world.approx_grid_vertices()
+    )
+}

@@ -1,0 +1,277 @@
+//! Key checks driven by the generated JSON Schema: unknown keys (with a "did you mean"),
+//! missing required keys, and externally tagged choices (`{"circle": ...}`) with no or
+//! several tags. Walking the schema rather than a hand-written key list keeps these checks
+//! in step with the serde types, and unlike serde it reports every problem, not the first.
+
+use serde_json::{Map, Value};
+
+use crate::diagnostics::Problem;
+use crate::spans::{child_index, child_key};
+
+/// Checks every object in `value` against `schema` (the world-file schema).
+pub(crate) fn check_keys(value: &Value, schema: &Value) -> Vec<Problem> {
+    let mut walker = Walker {
+        root: schema,
+        problems: Vec::new(),
+    };
+    walker.walk(value, schema, "");
+    walker.problems
+}
+
+/// The closest allowed key, when it is close enough to be a likely typo.
+pub(crate) fn suggest<'a>(key: &str, allowed: &[&'a str]) -> Option<&'a str> {
+    let lower = key.to_lowercase();
+    let limit = (key.chars().count() / 3).clamp(1, 3);
+    allowed
+        .iter()
+        .map(|candidate| {
+            let distance = strsim::damerau_levenshtein(&lower, &candidate.to_lowercase());
+            (distance, *candidate)
+        })
+        .filter(|(distance, _)| *distance <= limit)
+        .min_by_key(|(distance, _)| *distance)
+        .map(|(_, candidate)| candidate)
+}
+
+fn quoted_list(names: &[&str]) -> String {
+    names
+        .iter()
+        .map(|n| format!("`{n}`"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// First sentence of a schema description, to say what a missing key is.
+fn first_sentence(schema: &Value) -> Option<String> {
+    let text = schema.get("description")?.as_str()?;
+    let flat = text.split_whitespace().collect::<Vec<_>>().join(" ");
+    let sentence = flat.split(". ").next().unwrap_or(&flat);
+    Some(sentence.trim_end_matches('.').to_owned())
+}
+
+struct Walker<'s> {
+    root: &'s Value,
+    problems: Vec<Problem>,
+}
+
+impl<'s> Walker<'s> {
+    /// Follows `$ref`s into `$defs` (a bounded number of times, in case of a cycle).
+    fn resolve(&self, mut schema: &'s Value) -> &'s Value {
+        for _ in 0..16 {
+            let Some(reference) = schema.get("$ref").and_then(Value::as_str) else {
+                break;
+            };
+            let Some(name) = reference.strip_prefix("#/$defs/") else {
+                break;
+            };
+            match self.root.get("$defs").and_then(|defs| defs.get(name)) {
+                Some(target) => schema = target,
+                None => break,
+            }
+        }
+        schema
+    }
+
+    /// The object-shaped alternatives of a `oneOf`/`anyOf`, looking through nested
+    /// choices (an `Option` of an enum is an `anyOf` holding a `oneOf`).
+    fn object_variants(&self, variants: &'s [Value], out: &mut Vec<&'s Value>, depth: usize) {
+        for variant in variants {
+            let variant = self.resolve(variant);
+            if variant.get("properties").is_some() {
+                out.push(variant);
+            } else if let Some(nested) = variant
+                .get("oneOf")
+                .or_else(|| variant.get("anyOf"))
+                .and_then(Value::as_array)
+                .filter(|_| depth < 8)
+            {
+                self.object_variants(nested, out, depth + 1);
+            }
+        }
+    }
+
+    fn walk(&mut self, value: &Value, schema: &'s Value, path: &str) {
+        let schema = self.resolve(schema);
+        if let Some(variants) = schema
+            .get("oneOf")
+            .or_else(|| schema.get("anyOf"))
+            .and_then(Value::as_array)
+        {
+            let mut objects: Vec<&'s Value> = Vec::new();
+            self.object_variants(variants, &mut objects, 0);
+            if let (Value::Object(map), false) = (value, objects.is_empty()) {
+                if objects.len() == 1 {
+                    self.walk_object(map, objects[0], path);
+                } else {
+                    self.walk_choice(map, &objects, path);
+                }
+            }
+            return;
+        }
+        match value {
+            Value::Object(map) if schema.get("properties").is_some() => {
+                self.walk_object(map, schema, path);
+            }
+            Value::Array(items) => {
+                if let Some(item_schema) = schema.get("items").filter(|s| s.is_object()) {
+                    for (i, item) in items.iter().enumerate() {
+                        self.walk(item, item_schema, &child_index(path, i));
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn walk_object(&mut self, map: &Map<String, Value>, schema: &'s Value, path: &str) {
+        let Some(properties) = schema.get("properties").and_then(Value::as_object) else {
+            return;
+        };
+        let closed = schema.get("additionalProperties") == Some(&Value::Bool(false));
+        let allowed: Vec<&str> = properties.keys().map(String::as_str).collect();
+        for (key, child) in map {
+            match properties.get(key) {
+                Some(child_schema) => self.walk(child, child_schema, &child_key(path, key)),
+                None if closed => self.unknown_key(key, &allowed, path),
+                None => {}
+            }
+        }
+        if let Some(required) = schema.get("required").and_then(Value::as_array) {
+            for key in required.iter().filter_map(Value::as_str) {
+                if !map.contains_key(key) {
+                    let what = properties
+                        .get(key)
+                        .and_then(|s| first_sentence(s).or_else(|| first_sentence(self.resolve(s))))
+                        .map(|s| format!(" ({s})"))
+                        .unwrap_or_default();
+                    self.problems.push(Problem::new(
+                        path,
+                        format!("missing required key `{key}`{what}"),
+                    ));
+                }
+            }
+        }
+    }
+
+    /// An externally tagged enum: exactly one key, naming the variant.
+    fn walk_choice(&mut self, map: &Map<String, Value>, variants: &[&'s Value], path: &str) {
+        let mut tags: Vec<&str> = Vec::new();
+        for variant in variants {
+            if let Some(props) = variant.get("properties").and_then(Value::as_object) {
+                tags.extend(props.keys().map(String::as_str));
+            }
+        }
+        let mut known = Vec::new();
+        for key in map.keys() {
+            if tags.contains(&key.as_str()) {
+                known.push(key.as_str());
+            } else {
+                self.unknown_key(key, &tags, path);
+            }
+        }
+        match known.as_slice() {
+            [tag] => {
+                // Only the tag's value is left to check: the other keys were reported.
+                let tag_schema = variants.iter().find_map(|v| {
+                    v.get("properties")
+                        .and_then(Value::as_object)
+                        .and_then(|p| p.get(*tag))
+                });
+                if let (Some(tag_schema), Some(child)) = (tag_schema, map.get(*tag)) {
+                    self.walk(child, tag_schema, &child_key(path, tag));
+                }
+            }
+            [] if map.is_empty() => self.problems.push(Problem::new(
+                path,
+                format!("empty object: give exactly one of {}", quoted_list(&tags)),
+            )),
+            [] => {}
+            several => self.problems.push(Problem::new(
+                path,
+                format!(
+                    "give exactly one of {}, not several ({})",
+                    quoted_list(&tags),
+                    quoted_list(several)
+                ),
+            )),
+        }
+    }
+
+    fn unknown_key(&mut self, key: &str, allowed: &[&str], path: &str) {
+        let hint = match suggest(key, allowed) {
+            Some(best) => format!("; did you mean `{best}`?"),
+            None => String::new(),
+        };
+        self.problems.push(Problem::at_key(
+            child_key(path, key),
+            format!(
+                "unknown key `{key}`{hint} (allowed here: {})",
+                quoted_list(allowed)
+            ),
+        ));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    fn problems(value: Value) -> Vec<Problem> {
+        check_keys(&value, &crate::schema::json_schema())
+    }
+
+    #[test]
+    fn unknown_keys_everywhere_are_all_reported_with_suggestions() {
+        let found = problems(json!({
+            "name": "x", "region": [[0, 0], [1, 0], [0, 1]], "robots": {"cuont": 3},
+            "comm_rnage_m": 3,
+            "obstacles": [{"circle": {"center": [0, 0], "radius_m": 1}}],
+            "radio": {"loss": {"bernoulli": {"probabilty": 0.1}}}
+        }));
+        let paths: Vec<&str> = found.iter().map(|p| p.path.as_str()).collect();
+        assert_eq!(
+            paths,
+            [
+                "comm_rnage_m",
+                "obstacles[0].circle.radius_m",
+                "obstacles[0].circle",
+                "radio.loss.bernoulli.probabilty",
+                "radio.loss.bernoulli",
+                "robots.cuont",
+            ],
+            "{found:#?}"
+        );
+        assert!(found[0].message.contains("did you mean `comm_range_m`?"));
+        assert!(found[1].message.contains("did you mean `radius`?"));
+        assert!(found[2].message.contains("missing required key `radius`"));
+        assert!(found[5].message.contains("did you mean `count`?"));
+    }
+
+    #[test]
+    fn missing_top_level_keys() {
+        let found = problems(json!({"name": "x"}));
+        let messages: Vec<&str> = found.iter().map(|p| p.message.as_str()).collect();
+        assert_eq!(messages.len(), 2, "{messages:?}");
+        assert!(messages[0].starts_with("missing required key `region`"));
+        assert!(messages[1].starts_with("missing required key `robots`"));
+    }
+
+    #[test]
+    fn a_choice_needs_exactly_one_tag() {
+        let found = problems(json!({
+            "name": "x", "region": [[0, 0], [1, 0], [0, 1]],
+            "robots": {"count": 1, "poses": []},
+            "obstacles": [{}]
+        }));
+        assert_eq!(found.len(), 2, "{found:#?}");
+        assert!(found[0].message.contains("empty object"));
+        assert!(found[1].message.contains("not several"));
+    }
+
+    #[test]
+    fn suggestions_only_for_near_misses() {
+        assert_eq!(suggest("Seed", &["seed", "name"]), Some("seed"));
+        assert_eq!(suggest("colour", &["count", "poses"]), None);
+    }
+}

@@ -1,0 +1,234 @@
+//! From bytes to a [`WorldFile`]: encoding, syntax, keys and types, in that order, each
+//! stage reporting every problem it can, with file, JSON path and line:column.
+
+use std::path::Path;
+
+use serde_json::Value;
+
+use crate::diagnostics::{Diagnostic, Diagnostics, Problem};
+use crate::overrides::Overrides;
+use crate::spans::{Spans, is_within};
+use crate::spec::WorldFile;
+use crate::{keys, schema, typecheck};
+
+/// Where a parsed world file came from, to put problems found later at a line and column.
+#[derive(Debug, Clone, Default)]
+pub struct SourceMap {
+    /// File name (or another name of the source) shown in diagnostics.
+    pub name: String,
+    spans: Spans,
+    /// JSON paths set from outside the file (command-line overrides), with the flag that
+    /// set them: problems there have no position in the file.
+    overridden: Vec<(String, String)>,
+}
+
+impl SourceMap {
+    /// A source without positions, for worlds built in code.
+    pub fn unnamed(name: impl Into<String>) -> Self {
+        Self {
+            name: name.into(),
+            ..Self::default()
+        }
+    }
+
+    /// Records that `path` was set by `flag` (e.g. `--robots 5`) rather than by the file.
+    pub fn mark_overridden(&mut self, path: &str, flag: impl Into<String>) {
+        self.overridden.push((path.to_owned(), flag.into()));
+    }
+
+    pub(crate) fn diagnostic(&self, problem: Problem) -> Diagnostic {
+        let flag = self
+            .overridden
+            .iter()
+            .find(|(path, _)| is_within(&problem.path, path))
+            .map(|(_, flag)| flag);
+        let (pos, message) = match flag {
+            Some(flag) => (None, format!("{} (set by {flag})", problem.message)),
+            None if problem.at_key => (self.spans.key(&problem.path), problem.message),
+            None => (self.spans.value(&problem.path), problem.message),
+        };
+        Diagnostic {
+            file: self.name.clone(),
+            json_path: problem.path,
+            line: pos.map(|p| p.line),
+            column: pos.map(|p| p.column),
+            message,
+        }
+    }
+
+    pub(crate) fn diagnostics(&self, problems: Vec<Problem>) -> Diagnostics {
+        let mut diagnostics = Diagnostics {
+            items: problems.into_iter().map(|p| self.diagnostic(p)).collect(),
+        };
+        diagnostics.sort_by_position();
+        diagnostics
+    }
+}
+
+/// Reads, parses and validates a world file.
+pub fn load(path: impl AsRef<Path>) -> Result<crate::World, Diagnostics> {
+    load_with(path, &Overrides::default())
+}
+
+/// Reads and parses a world file, applies command-line overrides, then validates.
+pub fn load_with(
+    path: impl AsRef<Path>,
+    overrides: &Overrides,
+) -> Result<crate::World, Diagnostics> {
+    let (mut file, mut source) = read_file(path)?;
+    overrides.apply(&mut file, &mut source);
+    crate::World::from_file_with_source(file, &source)
+}
+
+/// Reads and parses a world file without validating its meaning.
+pub fn read_file(path: impl AsRef<Path>) -> Result<(WorldFile, SourceMap), Diagnostics> {
+    let path = path.as_ref();
+    let name = path.display().to_string();
+    match std::fs::read(path) {
+        Ok(bytes) => parse_bytes(&bytes, &name),
+        Err(error) if error.kind() == std::io::ErrorKind::NotFound => Err(Diagnostics::file_level(
+            &name,
+            "cannot read the file: no such file",
+        )),
+        Err(error) => Err(Diagnostics::file_level(
+            &name,
+            format!("cannot read the file: {error}"),
+        )),
+    }
+}
+
+/// Parses world-file text (keys and types checked, meaning not yet).
+pub fn parse_str(text: &str, source_name: &str) -> Result<WorldFile, Diagnostics> {
+    parse_text(text, source_name).map(|(file, _)| file)
+}
+
+/// Parses world-file bytes: they must be UTF-8 text.
+pub fn parse_bytes(bytes: &[u8], source_name: &str) -> Result<(WorldFile, SourceMap), Diagnostics> {
+    match std::str::from_utf8(bytes) {
+        Ok(text) => parse_text(text, source_name),
+        Err(error) => {
+            let valid = &bytes[..error.valid_up_to()];
+            let line = valid.iter().filter(|b| **b == b'\n').count() + 1;
+            let line_start = valid.iter().rposition(|b| *b == b'\n').map_or(0, |i| i + 1);
+            let column = String::from_utf8_lossy(&valid[line_start..])
+                .chars()
+                .count()
+                + 1;
+            Err(Diagnostics {
+                items: vec![Diagnostic {
+                    file: source_name.to_owned(),
+                    json_path: String::new(),
+                    line: Some(line),
+                    column: Some(column),
+                    message: format!(
+                        "not UTF-8 text: invalid byte 0x{:02x} at byte offset {}; world files must be UTF-8 JSON",
+                        bytes.get(error.valid_up_to()).copied().unwrap_or(0),
+                        error.valid_up_to()
+                    ),
+                }],
+            })
+        }
+    }
+}
+
+/// Parses text and keeps the positions of its values.
+pub fn parse_text(text: &str, source_name: &str) -> Result<(WorldFile, SourceMap), Diagnostics> {
+    // A byte-order mark is not JSON whitespace; a space in its place keeps every column.
+    let owned;
+    let text = match text.strip_prefix('\u{feff}') {
+        Some(rest) => {
+            owned = format!(" {rest}");
+            owned.as_str()
+        }
+        None => text,
+    };
+    if text.is_empty() {
+        return Err(Diagnostics::file_level(
+            source_name,
+            "the file is empty; a world file is a JSON object `{\"name\": ..., \"region\": ..., \"robots\": ...}`",
+        ));
+    }
+    if text.trim().is_empty() {
+        return Err(Diagnostics::file_level(
+            source_name,
+            "the file holds only whitespace; a world file is a JSON object `{\"name\": ..., \"region\": ..., \"robots\": ...}`",
+        ));
+    }
+    let value: Value =
+        serde_json::from_str(text).map_err(|e| syntax_error(text, source_name, &e))?;
+    let source = SourceMap {
+        name: source_name.to_owned(),
+        spans: Spans::scan(text),
+        overridden: Vec::new(),
+    };
+    let Value::Object(map) = &value else {
+        return Err(source.diagnostics(vec![Problem::new(
+            "",
+            format!(
+                "a world file must be a JSON object `{{...}}`, not {}",
+                kind_of(&value)
+            ),
+        )]));
+    };
+    let mut problems = keys::check_keys(&value, &schema::json_schema());
+    let skip: Vec<String> = problems.iter().map(|p| p.path.clone()).collect();
+    problems.extend(typecheck::check_types(map, &skip));
+    if !problems.is_empty() {
+        return Err(source.diagnostics(problems));
+    }
+    match serde_json::from_value::<WorldFile>(value) {
+        Ok(file) => Ok((file, source)),
+        // The checks above mirror serde's; this is only a safety net that still reports.
+        Err(error) => Err(source.diagnostics(vec![Problem::new("", error.to_string())])),
+    }
+}
+
+fn kind_of(value: &Value) -> &'static str {
+    match value {
+        Value::Null => "null",
+        Value::Bool(_) => "a boolean",
+        Value::Number(_) => "a number",
+        Value::String(_) => "a string",
+        Value::Array(_) => "a list",
+        Value::Object(_) => "an object",
+    }
+}
+
+/// A serde_json syntax error as a diagnostic, column counted in characters.
+fn syntax_error(text: &str, source_name: &str, error: &serde_json::Error) -> Diagnostics {
+    let line = error.line();
+    let byte_column = error.column();
+    let column = text
+        .lines()
+        .nth(line.saturating_sub(1))
+        .map(|l| {
+            let mut end = byte_column.min(l.len());
+            while end > 0 && !l.is_char_boundary(end) {
+                end -= 1;
+            }
+            l[..end].chars().count().max(1)
+        })
+        .unwrap_or(byte_column);
+    let full = error.to_string();
+    let bare = full
+        .rfind(" at line ")
+        .map_or(full.as_str(), |i| &full[..i]);
+    let message = match error.classify() {
+        serde_json::error::Category::Eof => format!(
+            "truncated file: the JSON text ends early ({bare}); close every `{{`, `[` and string"
+        ),
+        _ if bare.starts_with("number out of range") => {
+            "number out of range: not a finite 64-bit number".to_owned()
+        }
+        _ => format!("JSON syntax error: {bare}"),
+    };
+    Diagnostics {
+        items: vec![Diagnostic {
+            file: source_name.to_owned(),
+            json_path: String::new(),
+            line: Some(line),
+            column: Some(column),
+            message,
+        }],
+    }
+}

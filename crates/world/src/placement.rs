@@ -1,0 +1,131 @@
+//! Random start poses for `{"robots": {"count": n}}`: uniform in the free space, with
+//! clearance from walls and between robots, deterministic from the world seed through a
+//! portable PCG stream (never `StdRng`, whose algorithm may change between releases).
+
+use std::collections::HashMap;
+
+use rand::{RngExt, SeedableRng};
+use rand_pcg::Pcg64;
+
+use crate::model::{Point, Pose, World};
+
+/// Gap kept between a placed robot's body and any wall, metres, so that it can turn.
+pub const WALL_GAP_M: f64 = 0.1;
+/// Gap kept between two placed robots' bodies, metres.
+pub const ROBOT_GAP_M: f64 = 0.3;
+/// Largest team placed at random; larger teams are refused before trying.
+pub const MAX_ROBOTS: u32 = 1000;
+
+/// Why random placement failed.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct PlacementFailure {
+    pub placed: usize,
+    pub attempts: usize,
+}
+
+/// Random draws allowed for a team of `count`.
+pub fn attempt_budget(count: usize) -> usize {
+    1_000 + 200 * count
+}
+
+/// Centre-to-centre distance kept between placed robots of `radius_m`.
+pub fn spacing_m(radius_m: f64) -> f64 {
+    2.0 * radius_m + ROBOT_GAP_M
+}
+
+/// Free area `count` robots need at the very least: one hexagonal-packing cell each. A
+/// team needing more cannot fit, and is refused without drawing.
+pub fn min_area_m2(count: usize, radius_m: f64) -> f64 {
+    let spacing = spacing_m(radius_m);
+    count as f64 * 3f64.sqrt() / 2.0 * spacing * spacing
+}
+
+/// Placed robots bucketed in square cells of the spacing, so that checking a candidate
+/// against the others looks at 9 cells instead of the whole team.
+struct Buckets {
+    cell_m: f64,
+    cells: HashMap<(i64, i64), Vec<Point>>,
+}
+
+impl Buckets {
+    fn key(&self, p: Point) -> (i64, i64) {
+        (
+            (p.x / self.cell_m).floor() as i64,
+            (p.y / self.cell_m).floor() as i64,
+        )
+    }
+
+    fn far_from_all(&self, p: Point, spacing: f64) -> bool {
+        let (i, j) = self.key(p);
+        (i - 1..=i + 1).all(|a| {
+            (j - 1..=j + 1).all(|b| {
+                self.cells
+                    .get(&(a, b))
+                    .is_none_or(|points| points.iter().all(|q| (q - p).norm() >= spacing))
+            })
+        })
+    }
+
+    fn insert(&mut self, p: Point) {
+        let key = self.key(p);
+        self.cells.entry(key).or_default().push(p);
+    }
+}
+
+fn splitmix64(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// The placement stream of a seed: its own purpose constant keeps it apart from the
+/// simulator's streams drawn from the same seed.
+fn placement_rng(seed: u64) -> Pcg64 {
+    const PURPOSE_PLACEMENT: u64 = 0x706c_6163_656d_656e; // "placemen"
+    Pcg64::seed_from_u64(splitmix64(splitmix64(seed) ^ PURPOSE_PLACEMENT))
+}
+
+/// Draws `count` poses in `world`'s free space for robots of `radius_m`. The world's
+/// `robot_poses` are ignored.
+pub fn place_random(
+    world: &World,
+    count: usize,
+    radius_m: f64,
+    seed: u64,
+) -> Result<Vec<Pose>, PlacementFailure> {
+    let mut rng = placement_rng(seed);
+    let (min, max) = world.region.bounding_box();
+    let wall_clearance = radius_m + WALL_GAP_M;
+    let spacing = spacing_m(radius_m);
+    let budget = attempt_budget(count);
+    let mut poses: Vec<Pose> = Vec::with_capacity(count);
+    let mut buckets = Buckets {
+        cell_m: spacing,
+        cells: HashMap::new(),
+    };
+    let mut attempts = 0;
+    while poses.len() < count {
+        if attempts >= budget {
+            return Err(PlacementFailure {
+                placed: poses.len(),
+                attempts,
+            });
+        }
+        attempts += 1;
+        let x = min.x + rng.random::<f64>() * (max.x - min.x);
+        let y = min.y + rng.random::<f64>() * (max.y - min.y);
+        let heading = (rng.random::<f64>() * 2.0 - 1.0) * std::f64::consts::PI;
+        let p = Point::new(x, y);
+        let far_from_walls = world.clearance(p) >= wall_clearance;
+        if far_from_walls && buckets.far_from_all(p, spacing) {
+            buckets.insert(p);
+            poses.push(Pose {
+                x_m: x,
+                y_m: y,
+                heading_rad: heading,
+            });
+        }
+    }
+    Ok(poses)
+}

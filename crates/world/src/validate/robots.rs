@@ -1,0 +1,168 @@
+//! The team: a count placed at random, or explicit poses that must be in the free space,
+//! clear of walls by the robot's radius and not overlapping each other.
+
+use crate::diagnostics::Problem;
+use crate::model::{Point, Pose, World};
+use crate::placement::{self, MAX_ROBOTS, ROBOT_GAP_M, WALL_GAP_M};
+use crate::spans::child_index;
+use crate::spec::RobotsSpec;
+
+/// The team size the file asks for, when it is valid on its own.
+pub(crate) fn count(spec: &RobotsSpec, problems: &mut Vec<Problem>) -> Option<usize> {
+    match spec {
+        RobotsSpec::Count(0) => {
+            problems.push(Problem::new(
+                "robots.count",
+                "at least 1 robot is needed (got 0)",
+            ));
+            None
+        }
+        RobotsSpec::Count(n) if *n > MAX_ROBOTS => {
+            problems.push(Problem::new(
+                "robots.count",
+                format!("at most {MAX_ROBOTS} robots can be placed at random (got {n})"),
+            ));
+            None
+        }
+        RobotsSpec::Count(n) => Some(*n as usize),
+        RobotsSpec::Poses(poses) if poses.is_empty() => {
+            problems.push(Problem::new(
+                "robots.poses",
+                "give at least one pose [x, y, heading_deg]",
+            ));
+            None
+        }
+        RobotsSpec::Poses(poses) => Some(poses.len()),
+    }
+}
+
+/// Which part of the world a point is in, for messages.
+fn where_is(world: &World, p: Point) -> Option<String> {
+    if !world.region.contains(p) {
+        return Some("outside the region".to_owned());
+    }
+    world
+        .obstacles
+        .iter()
+        .position(|o| o.contains(p))
+        .map(|i| format!("inside obstacles[{i}]"))
+}
+
+/// Start poses: drawn from the seed for a count, checked for explicit poses.
+pub(crate) fn resolve(
+    spec: &RobotsSpec,
+    world: &World,
+    radius_m: f64,
+    problems: &mut Vec<Problem>,
+) -> Vec<Pose> {
+    match spec {
+        RobotsSpec::Count(n) => {
+            let count = *n as usize;
+            let needed_m2 = placement::min_area_m2(count, radius_m);
+            let free_m2 = world.free_area_m2();
+            if needed_m2 > free_m2 {
+                problems.push(Problem::new(
+                    "robots.count",
+                    format!(
+                        "{count} robots of radius {radius_m} m cannot fit: keeping {ROBOT_GAP_M} m between them they need at least {needed_m2:.1} m², the free space has {free_m2:.1} m²; use fewer robots"
+                    ),
+                ));
+                return Vec::new();
+            }
+            match placement::place_random(world, count, radius_m, world.seed) {
+                Ok(poses) => poses,
+                Err(failure) => {
+                    problems.push(Problem::new(
+                        "robots.count",
+                        format!(
+                            "cannot place {count} robots of radius {radius_m} m in the free space ({:.1} m²) with {WALL_GAP_M} m from walls and {ROBOT_GAP_M} m between robots: only {} placed after {} random tries (seed {}); use fewer robots or give explicit `poses`",
+                            free_m2,
+                            failure.placed,
+                            failure.attempts,
+                            world.seed
+                        ),
+                    ));
+                    Vec::new()
+                }
+            }
+        }
+        RobotsSpec::Poses(poses) => {
+            let mut resolved = Vec::with_capacity(poses.len());
+            for (i, [x, y, heading_deg]) in poses.iter().enumerate() {
+                let path = child_index("robots.poses", i);
+                if !(x.is_finite() && y.is_finite() && heading_deg.is_finite()) {
+                    problems.push(Problem::new(
+                        &path,
+                        format!(
+                            "pose values must be finite numbers (got [{x}, {y}, {heading_deg}])"
+                        ),
+                    ));
+                    continue;
+                }
+                let p = Point::new(*x, *y);
+                if let Some(place) = where_is(world, p) {
+                    problems.push(Problem::new(
+                        &path,
+                        format!("pose ({x}, {y}) is {place}; robots must start in the free space"),
+                    ));
+                } else {
+                    let clearance = world.clearance(p);
+                    if clearance < radius_m {
+                        problems.push(Problem::new(
+                            &path,
+                            format!(
+                                "pose ({x}, {y}) is {clearance:.3} m from the nearest wall, closer than the robot radius {radius_m} m: the body would overlap the wall"
+                            ),
+                        ));
+                    }
+                }
+                for (j, [ox, oy, _]) in poses.iter().enumerate().take(i) {
+                    let distance = (Point::new(*ox, *oy) - p).norm();
+                    if distance < 2.0 * radius_m {
+                        problems.push(Problem::new(
+                            &path,
+                            format!(
+                                "robot {i} overlaps robot {j} (robots.poses[{j}]): centres {distance:.3} m apart, at least {} m (two radii) needed",
+                                2.0 * radius_m
+                            ),
+                        ));
+                    }
+                }
+                resolved.push(Pose {
+                    x_m: *x,
+                    y_m: *y,
+                    heading_rad: heading_deg.to_radians(),
+                });
+            }
+            resolved
+        }
+    }
+}
+
+/// Targets must lie in the free space.
+pub(crate) fn targets(
+    points: &[[f64; 2]],
+    world: &World,
+    problems: &mut Vec<Problem>,
+) -> Vec<Point> {
+    let mut resolved = Vec::with_capacity(points.len());
+    for (i, [x, y]) in points.iter().enumerate() {
+        let path = child_index("targets", i);
+        if !(x.is_finite() && y.is_finite()) {
+            problems.push(Problem::new(
+                &path,
+                format!("target coordinates must be finite numbers (got [{x}, {y}])"),
+            ));
+            continue;
+        }
+        let p = Point::new(*x, *y);
+        if let Some(place) = where_is(world, p) {
+            problems.push(Problem::new(
+                &path,
+                format!("target ({x}, {y}) is {place}; targets must lie in the free space"),
+            ));
+        }
+        resolved.push(p);
+    }
+    resolved
+}
