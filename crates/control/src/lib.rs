@@ -9,6 +9,7 @@ pub mod baselines;
 pub mod controller;
 pub mod observation;
 pub mod registry;
+pub mod search;
 
 pub use controller::*;
 pub use observation::*;

@@ -2,6 +2,7 @@
 
 use crate::baselines::{Idle, Wander};
 use crate::controller::ControllerFactory;
+use crate::search::Search;
 
 /// A controller that can be picked by name.
 #[derive(Debug, Clone, Copy)]
@@ -13,6 +14,16 @@ pub struct Algorithm {
 
 /// Every algorithm this build knows, in the order `--help` lists them.
 pub const ALGORITHMS: &[Algorithm] = &[
+    Algorithm {
+        name: "trisearch",
+        summary: "two-stage grid search, improved: path-length targets, lattice-edge driving, announced targets (default)",
+        factory: Search::trisearch,
+    },
+    Algorithm {
+        name: "paper",
+        summary: "two-stage grid search as in the paper: consensus grid, nearest unvisited vertex in straight line",
+        factory: Search::paper,
+    },
     Algorithm {
         name: "idle",
         summary: "stands still and never transmits (baseline)",

@@ -1,0 +1,189 @@
+//! Map making at a vertex (Sect. 4.1, Fig. 5): which nearby vertices of the common grid are
+//! free, from the sonar.
+//!
+//! The robot keeps the rays of its last few seconds (sensor position, direction, range, in
+//! its odometry frame) and the hit points of the whole run in 0.5 m buckets. A candidate
+//! vertex within the detection radius is
+//! - blocked when a hit lies within the margin of the vertex or of the segment from the
+//!   robot's vertex to it (so the robot can drive there straight, and walls too close to
+//!   the vertex exclude it, the paper's margin),
+//! - free when it is not blocked and some ray passed near it and reached at least the
+//!   margin beyond it (evidence that the space there is empty, which also excludes vertices
+//!   outside the area: the boundary stops every ray before them),
+//! - unknown otherwise (the robot rotates in place to fill the gaps between transducers).
+//!
+//! Echoes from other robots are dropped using the range-and-bearing readings, so robots
+//! never block vertices.
+
+use std::collections::{BTreeMap, VecDeque};
+
+use nalgebra::{Point2, Vector2};
+use trisearch_lattice::{Grid, VertexIndex};
+
+use crate::observation::{NeighbourReading, OdometryPose, SonarReading};
+
+/// Side of a hit bucket, metres.
+const CELL_M: f64 = 0.5;
+/// Hits within this distance of a sensed robot (centre) are that robot, not a wall.
+const ROBOT_ECHO_EXTRA_M: f64 = 0.35;
+
+#[derive(Debug, Clone, Copy)]
+struct Ray {
+    tick: u64,
+    origin: Point2<f64>,
+    direction: Vector2<f64>,
+    /// Free length along the ray from its origin.
+    free_m: f64,
+}
+
+/// What the sonar says about one candidate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Verdict {
+    Free,
+    Blocked,
+    Unknown,
+}
+
+/// Rays and hits.
+#[derive(Debug, Clone, Default)]
+pub struct Mapper {
+    rays: VecDeque<Ray>,
+    hits: BTreeMap<(i32, i32), VecDeque<Point2<f64>>>,
+}
+
+fn cell_of(p: Point2<f64>) -> (i32, i32) {
+    let c = |x: f64| (x / CELL_M).floor().clamp(-1e6, 1e6) as i32;
+    (c(p.x), c(p.y))
+}
+
+fn point_segment_distance(p: Point2<f64>, a: Point2<f64>, b: Point2<f64>) -> f64 {
+    let ab = b - a;
+    let len2 = ab.norm_squared();
+    let t = if len2 > 0.0 {
+        ((p - a).dot(&ab) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (p - (a + ab * t)).norm()
+}
+
+impl Mapper {
+    /// Records one tick of sonar readings taken at `pose`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn record(
+        &mut self,
+        tick: u64,
+        pose: &OdometryPose,
+        sonar: &[SonarReading],
+        neighbours: &[NeighbourReading],
+        radius_m: f64,
+        max_range_m: f64,
+        memory_ticks: u64,
+        hits_per_cell: usize,
+    ) {
+        while self
+            .rays
+            .front()
+            .is_some_and(|r| r.tick + memory_ticks < tick)
+        {
+            self.rays.pop_front();
+        }
+        let centre = Point2::new(pose.x_m, pose.y_m);
+        let robots: Vec<Point2<f64>> = neighbours
+            .iter()
+            .filter(|n| n.range_m.is_finite() && n.bearing_rad.is_finite())
+            .map(|n| {
+                let a = pose.heading_rad + n.bearing_rad;
+                centre + Vector2::new(a.cos(), a.sin()) * n.range_m
+            })
+            .collect();
+        for reading in sonar {
+            if !(reading.range_m.is_finite() && reading.bearing_rad.is_finite()) {
+                continue;
+            }
+            let a = pose.heading_rad + reading.bearing_rad;
+            let direction = Vector2::new(a.cos(), a.sin());
+            let origin = centre + direction * radius_m;
+            let echo = reading.range_m < max_range_m - 1e-6;
+            let hit = origin + direction * reading.range_m;
+            let robot_echo = robots
+                .iter()
+                .any(|r| (hit - r).norm() < radius_m + ROBOT_ECHO_EXTRA_M);
+            // An echo off a robot says nothing about the space behind it; it still proves
+            // the space before it empty.
+            self.rays.push_back(Ray {
+                tick,
+                origin,
+                direction,
+                free_m: reading.range_m.max(0.0),
+            });
+            if echo && !robot_echo {
+                let bucket = self.hits.entry(cell_of(hit)).or_default();
+                if bucket.len() >= hits_per_cell.max(1) {
+                    bucket.pop_front();
+                }
+                bucket.push_back(hit);
+            }
+        }
+    }
+
+    /// The distance from segment a–b to the nearest recorded hit, up to `limit_m`.
+    pub fn clearance_of_segment(&self, a: Point2<f64>, b: Point2<f64>, limit_m: f64) -> f64 {
+        let lo = Point2::new(a.x.min(b.x) - limit_m, a.y.min(b.y) - limit_m);
+        let hi = Point2::new(a.x.max(b.x) + limit_m, a.y.max(b.y) + limit_m);
+        let (c0, c1) = (cell_of(lo), cell_of(hi));
+        let mut best = limit_m;
+        for cx in c0.0..=c1.0 {
+            for (_, bucket) in self.hits.range((cx, c0.1)..=(cx, c1.1)) {
+                for h in bucket {
+                    best = best.min(point_segment_distance(*h, a, b));
+                }
+            }
+        }
+        best
+    }
+
+    /// The verdict on vertex `candidate` seen from a robot standing at `from`.
+    pub fn verdict(
+        &self,
+        grid: &Grid,
+        from: Point2<f64>,
+        candidate: VertexIndex,
+        margin_m: f64,
+        evidence_width_m: f64,
+    ) -> Verdict {
+        let v = grid.point(candidate);
+        if self.clearance_of_segment(from, v, margin_m) < margin_m {
+            return Verdict::Blocked;
+        }
+        let evidenced = self.rays.iter().any(|ray| {
+            let d = v - ray.origin;
+            let t = d.dot(&ray.direction);
+            t > 0.0
+                && t + margin_m <= ray.free_m
+                && (d - ray.direction * t).norm() <= evidence_width_m
+        });
+        if evidenced {
+            Verdict::Free
+        } else {
+            Verdict::Unknown
+        }
+    }
+
+    /// Verdicts on every vertex within `radius_m` of the vertex `at` (itself excluded).
+    pub fn survey(
+        &self,
+        grid: &Grid,
+        at: VertexIndex,
+        radius_m: f64,
+        margin_m: f64,
+        evidence_width_m: f64,
+    ) -> Vec<(VertexIndex, Verdict)> {
+        let from = grid.point(at);
+        grid.vertices_within(from, radius_m)
+            .into_iter()
+            .filter(|c| *c != at)
+            .map(|c| (c, self.verdict(grid, from, c, margin_m, evidence_width_m)))
+            .collect()
+    }
+}

@@ -1,0 +1,733 @@
+//! The paper's two-stage search (Sect. 3 and 4) as a [`Controller`], in two variants:
+//! `paper` (as written) and `trisearch` (ours). See docs/algorithm.md for the mapping to
+//! the paper's equations and every parameter.
+//!
+//! Modules: [`params`] (parameters, shared constants), [`wire`] (packets), [`consensus`]
+//! (stage 1), [`naming`] (canonical vertex names), [`mapping`] (map making), [`sharing`]
+//! (map gossip), [`planner`] (rule (4)), [`motion`] (potential field), [`mission`].
+
+pub mod consensus;
+pub mod mapping;
+pub mod mission;
+pub mod motion;
+pub mod naming;
+pub mod params;
+pub mod planner;
+pub mod sharing;
+pub mod wire;
+
+use std::collections::BTreeSet;
+
+use nalgebra::Point2;
+use trisearch_lattice::{Grid, TopoMap, VertexIndex, VertexState};
+
+use crate::controller::{Controller, ControllerContext, MissionKind, Phase, Reply, Telemetry};
+use crate::observation::{Command, Observation, Outgoing, Received, RobotId};
+use consensus::{History, Neighbours, grid_near, rule_one};
+use mapping::{Mapper, Verdict};
+use motion::Limits;
+pub use params::{Params, Variant, arrival_tolerance_m, free_margin_m};
+use planner::{Claim, Claims, GoalRule, Plan};
+use sharing::Sharer;
+use wire::{Beacon, FLAG_SETTLED, Message};
+
+/// Ticks between beacons in stage 1 (each one a frame sample for every neighbour).
+const STAGE1_BEACON_TICKS: u64 = 2;
+/// Frame samples a neighbour needs before its values are used.
+const MIN_FRAME_SAMPLES: u32 = 3;
+/// Frame samples a settled neighbour needs before its naming is adopted.
+const MIN_NAMING_SAMPLES: u32 = 8;
+/// Ticks between announcements of the own target (trisearch).
+const INTENT_TICKS: u64 = 10;
+/// Ticks between attempts to find work when idle.
+const IDLE_RETRY_TICKS: u64 = 5;
+/// Longest in-place sweep, ticks.
+const SCAN_MAX_TICKS: u64 = 40;
+
+#[derive(Debug, Clone)]
+enum Mode {
+    /// Stage 2 at a vertex: sweeping the sonar to fill gaps.
+    Scan {
+        at: VertexIndex,
+        goal_heading_rad: f64,
+        started_tick: u64,
+    },
+    /// Stage 2 travelling to a target.
+    Travel {
+        plan: Plan,
+        next: usize,
+        started_tick: u64,
+        budget_ticks: u64,
+    },
+    /// Nothing to do for now.
+    Idle { since_tick: u64 },
+}
+
+/// The search controller of one robot.
+#[derive(Debug)]
+pub struct Search {
+    id: RobotId,
+    params: Params,
+    limits: Limits,
+    tick_s: f64,
+    side_m: f64,
+    margin_m: f64,
+    arrival_m: f64,
+    mission: MissionKind,
+    targets_total: u32,
+    patrol_ticks: u64,
+    phase: Phase,
+    consensus_done_tick: Option<u64>,
+    grid: Grid,
+    anchor: RobotId,
+    agree_count: u32,
+    history: History,
+    neighbours: Neighbours,
+    mapper: Mapper,
+    map: TopoMap,
+    sharer: Sharer,
+    claims: Claims,
+    my_claim: Option<(VertexIndex, u32)>,
+    targets: BTreeSet<u32>,
+    targets_sent: usize,
+    mode: Mode,
+    /// The latest odometry position.
+    here: Point2<f64>,
+}
+
+impl Search {
+    pub fn new(context: &ControllerContext, params: Params) -> Search {
+        let tick_s = context.tick_s.max(1e-3);
+        let side_m = if context.grid_side_m.is_finite() && context.grid_side_m > 0.0 {
+            context.grid_side_m
+        } else {
+            1.0
+        };
+        Search {
+            id: context.id,
+            limits: Limits {
+                radius_m: context.radius_m,
+                max_speed_m_s: context.max_speed_m_s,
+                max_turn_rad_s: context.max_turn_rate_rad_s,
+                sonar_max_m: context.sonar_max_range_m,
+            },
+            tick_s,
+            side_m,
+            margin_m: free_margin_m(context.radius_m),
+            arrival_m: arrival_tolerance_m(side_m),
+            mission: context.mission,
+            targets_total: context.targets_total,
+            patrol_ticks: mission::patrol_period_ticks(
+                context.mission,
+                params.patrol_period_s,
+                tick_s,
+            ),
+            params,
+            phase: Phase::Consensus,
+            consensus_done_tick: None,
+            // Stage 1 starts from q = own position, θ = own heading (both 0 in odometry).
+            grid: Grid::new(Point2::origin(), 0.0, side_m),
+            anchor: context.id,
+            agree_count: 0,
+            history: History::default(),
+            neighbours: Neighbours::default(),
+            mapper: Mapper::default(),
+            map: TopoMap::new(),
+            sharer: Sharer::default(),
+            claims: Claims::default(),
+            my_claim: None,
+            targets: BTreeSet::new(),
+            targets_sent: 0,
+            mode: Mode::Idle { since_tick: 0 },
+            here: Point2::origin(),
+        }
+    }
+
+    pub fn paper(context: &ControllerContext) -> Box<dyn Controller> {
+        Box::new(Search::new(context, Params::new(Variant::Paper)))
+    }
+
+    pub fn trisearch(context: &ControllerContext) -> Box<dyn Controller> {
+        Box::new(Search::new(context, Params::new(Variant::Trisearch)))
+    }
+
+    /// The robot's grid in its own odometry frame.
+    pub fn grid(&self) -> &Grid {
+        &self.grid
+    }
+
+    /// The robot's topological map.
+    pub fn map(&self) -> &TopoMap {
+        &self.map
+    }
+
+    /// The robot whose naming this robot uses.
+    pub fn anchor(&self) -> RobotId {
+        self.anchor
+    }
+
+    /// The vertex the robot is heading for, if any.
+    pub fn target(&self) -> Option<VertexIndex> {
+        match &self.mode {
+            Mode::Travel { plan, .. } => Some(plan.target),
+            _ => None,
+        }
+    }
+
+    fn is_trisearch(&self) -> bool {
+        self.params.variant == Variant::Trisearch
+    }
+
+    fn handle(&mut self, from: RobotId, message: Message, tick: u64) {
+        match message {
+            Message::Beacon(beacon) => {
+                if from == self.id {
+                    return;
+                }
+                self.neighbours.receive(
+                    self.id,
+                    from,
+                    &beacon,
+                    self.side_m,
+                    &self.history,
+                    self.params.frame_filter_min_weight,
+                    tick,
+                );
+                if self.phase != Phase::Consensus && beacon.anchor < self.anchor {
+                    self.maybe_adopt(from, tick);
+                }
+            }
+            Message::Map { anchor, entries } => {
+                if anchor == self.anchor && self.phase != Phase::Consensus {
+                    self.map.join_entries(entries);
+                }
+            }
+            Message::Digest { anchor, digest, .. } => {
+                if anchor == self.anchor && self.phase != Phase::Consensus {
+                    self.sharer.on_digest(
+                        &self.map,
+                        digest,
+                        tick,
+                        self.params.full_map_cooldown_ticks,
+                        self.params.entries_per_packet,
+                    );
+                }
+            }
+            Message::Intent {
+                anchor,
+                target,
+                cost_dm,
+            } => {
+                if anchor == self.anchor && from != self.id {
+                    self.claims.by_robot.insert(
+                        from,
+                        Claim {
+                            target,
+                            cost_dm,
+                            tick,
+                        },
+                    );
+                }
+            }
+            Message::Targets { ids } => self.targets.extend(ids),
+        }
+    }
+
+    fn maybe_adopt(&mut self, from: RobotId, tick: u64) {
+        let Some(n) = self.neighbours.by_id.get(&from) else {
+            return;
+        };
+        if !n.settled || n.samples < MIN_NAMING_SAMPLES || n.anchor >= self.anchor {
+            return;
+        }
+        let n = n.clone();
+        let adoption = naming::adopt(
+            &mut self.grid,
+            &mut self.map,
+            &n,
+            self.params.naming_tol_m,
+            self.params.naming_tol_rad,
+        );
+        self.anchor = n.anchor;
+        self.sharer.reset();
+        self.claims.by_robot.clear();
+        self.my_claim = None;
+        // Names changed: plan afresh from the vertex the robot is nearest to.
+        self.mode = match adoption {
+            naming::Adoption::Renamed(_) => Mode::Idle { since_tick: tick },
+            naming::Adoption::NewLattice => self.scan_mode_at_nearest(tick),
+        };
+    }
+
+    fn position(obs: &Observation) -> Point2<f64> {
+        Point2::new(obs.odometry.x_m, obs.odometry.y_m)
+    }
+
+    fn scan_mode_at_nearest(&self, tick: u64) -> Mode {
+        let p = self.here;
+        let at = self.grid.nearest_vertex(p);
+        Mode::Travel {
+            plan: Plan {
+                target: at,
+                path: vec![at],
+                length_m: self.grid.distance_to_vertex_m(p, at),
+            },
+            next: 0,
+            started_tick: tick,
+            budget_ticks: self.budget_ticks(self.side_m),
+        }
+    }
+
+    fn budget_ticks(&self, length_m: f64) -> u64 {
+        let speed = (self.params.cruise_fraction * self.limits.max_speed_m_s).max(0.05);
+        let estimate_s = length_m / speed + 2.0;
+        ((self.params.et * estimate_s + self.params.et_slack_s) / self.tick_s).ceil() as u64
+    }
+
+    // ---------------- stage 1 ----------------
+
+    fn consensus_step(&mut self, obs: &Observation) -> Command {
+        let tick = obs.tick;
+        let here = Self::position(obs);
+        let round = self.params.consensus_round_ticks.max(1);
+        let mut adopted_from = None;
+        if tick.is_multiple_of(round) {
+            let since = tick.saturating_sub(2 * round);
+            let settled = self
+                .neighbours
+                .active(since, MIN_FRAME_SAMPLES)
+                .filter(|(_, n)| n.settled)
+                .min_by_key(|(id, n)| (n.anchor, *id))
+                .map(|(id, n)| (id, n.grid_in_my_frame()));
+            if let Some((id, theirs)) = settled {
+                // A settled neighbour's grid is frozen; rule (1) would converge to it, so
+                // take it at once.
+                self.grid = theirs;
+                self.agree_count = self.params.agree_rounds;
+                adopted_from = Some(id);
+            } else {
+                let others: Vec<Grid> = self
+                    .neighbours
+                    .active(since, MIN_FRAME_SAMPLES)
+                    .map(|(_, n)| n.grid_in_my_frame())
+                    .collect();
+                let (next, agree) = rule_one(
+                    &self.grid,
+                    &others,
+                    self.params.agree_tol_m,
+                    self.params.agree_tol_rad,
+                );
+                self.grid = next;
+                self.agree_count = if agree { self.agree_count + 1 } else { 0 };
+            }
+        }
+        // Rule (2): drive to the nearest vertex of the current grid.
+        let goal = self.grid.nearest_point(here);
+        let on_vertex = (goal - here).norm() <= self.arrival_m;
+        let elapsed_s = tick as f64 * self.tick_s;
+        let alone = self.neighbours.by_id.is_empty() && elapsed_s >= self.params.alone_timeout_s;
+        let agreed = self.agree_count >= self.params.agree_rounds;
+        if on_vertex && (agreed || alone || elapsed_s >= self.params.consensus_timeout_s) {
+            self.phase = Phase::Search;
+            self.consensus_done_tick = Some(tick);
+            if let Some(id) = adopted_from.or_else(|| self.lowest_settled()) {
+                self.maybe_adopt(id, tick);
+            }
+            let at = self.grid.nearest_vertex(here);
+            self.arrive(at, obs);
+            return Command::STOP;
+        }
+        if on_vertex {
+            return Command::STOP;
+        }
+        motion::drive(
+            &obs.odometry,
+            goal,
+            true,
+            &obs.sonar,
+            &obs.neighbours,
+            &self.params,
+            &self.limits,
+        )
+    }
+
+    fn lowest_settled(&self) -> Option<RobotId> {
+        self.neighbours
+            .by_id
+            .iter()
+            .filter(|(_, n)| n.settled && n.anchor < self.anchor)
+            .min_by_key(|(id, n)| (n.anchor, **id))
+            .map(|(id, _)| *id)
+    }
+
+    // ---------------- stage 2 ----------------
+
+    /// Reached vertex `at`: mark it visited (rule (4)), then map making.
+    fn arrive(&mut self, at: VertexIndex, obs: &Observation) {
+        self.map.mark_visited(at, obs.tick);
+        self.my_claim = None;
+        let unknown_near = self.survey(at);
+        // The paper maps at every vertex with a sweep; trisearch sweeps only when some
+        // neighbour vertex is still unknown to the sonar.
+        if !self.is_trisearch() || unknown_near {
+            self.mode = Mode::Scan {
+                at,
+                goal_heading_rad: obs.odometry.heading_rad + self.params.scan_sweep_rad,
+                started_tick: obs.tick,
+            };
+        } else {
+            self.choose_next(obs);
+        }
+    }
+
+    /// Adds the free candidates around `at`; returns whether a one-step neighbour that is
+    /// not in the map is still unknown.
+    fn survey(&mut self, at: VertexIndex) -> bool {
+        let radius_m = self.params.detect_radius_sides * self.side_m;
+        let verdicts = self.mapper.survey(
+            &self.grid,
+            at,
+            radius_m,
+            self.margin_m,
+            self.params.evidence_width_m,
+        );
+        let mut unknown_near = false;
+        for (v, verdict) in verdicts {
+            match verdict {
+                Verdict::Free => {
+                    self.map.insert_detected(v);
+                }
+                Verdict::Unknown if v.is_neighbour(at) && !self.map.contains(v) => {
+                    unknown_near = true;
+                }
+                _ => {}
+            }
+        }
+        unknown_near
+    }
+
+    fn goal_rule(&self, tick: u64) -> GoalRule {
+        GoalRule {
+            patrol_period_ticks: self.patrol_ticks,
+            now_tick: tick,
+        }
+    }
+
+    fn choose_next(&mut self, obs: &Observation) {
+        let tick = obs.tick;
+        let here = Self::position(obs);
+        let at = self.grid.nearest_vertex(here);
+        let coordinate = self.is_trisearch();
+        let claims = &self.claims;
+        let mut plan = planner::choose(
+            self.params.variant,
+            &self.grid,
+            &self.map,
+            here,
+            at,
+            self.goal_rule(tick),
+            |v| coordinate && claims.claimed(v),
+        );
+        if plan.is_none() && self.mission == MissionKind::Patrol {
+            plan = planner::stalest(&self.map, |v| v == at || (coordinate && claims.claimed(v)))
+                .map(|target| Plan {
+                    target,
+                    path: vec![target],
+                    length_m: self.grid.distance_to_vertex_m(here, target),
+                });
+            if let Some(p) = plan.as_mut().filter(|_| coordinate)
+                && let Some(path) =
+                    trisearch_lattice::shortest_path(&self.map, at, p.target, |_| true)
+            {
+                p.length_m = self.side_m * path.len().saturating_sub(1) as f64;
+                p.path = path.into_iter().skip_while(|v| *v == at).collect();
+                if p.path.is_empty() {
+                    p.path = vec![p.target];
+                }
+            }
+        }
+        self.mode = match plan {
+            Some(plan) => {
+                self.my_claim = Some((plan.target, planner::cost_dm(plan.length_m)));
+                Mode::Travel {
+                    budget_ticks: self.budget_ticks(plan.length_m),
+                    plan,
+                    next: 0,
+                    started_tick: tick,
+                }
+            }
+            None => {
+                self.my_claim = None;
+                Mode::Idle { since_tick: tick }
+            }
+        };
+    }
+
+    fn search_step(&mut self, obs: &Observation) -> Command {
+        let tick = obs.tick;
+        let here = Self::position(obs);
+        self.claims.expire(tick, self.params.intent_ttl_ticks);
+        match self.mode.clone() {
+            Mode::Scan {
+                at,
+                goal_heading_rad,
+                started_tick,
+            } => {
+                let err =
+                    trisearch_lattice::normalize_angle(goal_heading_rad - obs.odometry.heading_rad);
+                if err.abs() < 0.05 || tick >= started_tick + SCAN_MAX_TICKS {
+                    self.survey(at);
+                    self.choose_next(obs);
+                    return Command::STOP;
+                }
+                motion::turn_to(&obs.odometry, goal_heading_rad, &self.limits)
+            }
+            Mode::Idle { since_tick } => {
+                if tick >= since_tick + IDLE_RETRY_TICKS || since_tick == tick {
+                    self.choose_next(obs);
+                    if matches!(self.mode, Mode::Idle { .. }) {
+                        self.mode = Mode::Idle { since_tick: tick };
+                    }
+                }
+                Command::STOP
+            }
+            Mode::Travel {
+                plan,
+                mut next,
+                started_tick,
+                budget_ticks,
+            } => {
+                let target = plan.target;
+                let rule = self.goal_rule(tick);
+                // Patrol may head for a vertex that is not due (the stalest one); it stays
+                // wanted until someone visits it after the trip began.
+                let still_wanted = self.map.get(target).is_none_or(|r| {
+                    rule.accepts(r)
+                        || (self.mission == MissionKind::Patrol
+                            && r.last_visit_tick.is_none_or(|t| t < started_tick))
+                });
+                let beaten = self.is_trisearch()
+                    && self
+                        .my_claim
+                        .is_some_and(|(v, cost)| self.claims.beaten(self.id, v, cost));
+                if !still_wanted || beaten {
+                    self.choose_next(obs);
+                    return Command::STOP;
+                }
+                if tick > started_tick + budget_ticks {
+                    // ET (Sect. 4.1): the trip took too long; leave the vertex and say so.
+                    self.map.give_up(target, tick);
+                    self.choose_next(obs);
+                    return Command::STOP;
+                }
+                let target_point = self.grid.point(target);
+                if (target_point - here).norm() <= self.arrival_m {
+                    self.arrive(target, obs);
+                    return Command::STOP;
+                }
+                // Vertices passed on the way count as visited (trisearch).
+                if self.is_trisearch() {
+                    let at = self.grid.nearest_vertex(here);
+                    if at != target
+                        && self.map.state(at) == Some(VertexState::Detected)
+                        && (self.grid.point(at) - here).norm() <= self.arrival_m
+                    {
+                        self.map.mark_visited(at, tick);
+                        self.survey(at);
+                    }
+                }
+                let last = plan.path.len().saturating_sub(1);
+                while next < last
+                    && (self.grid.point(plan.path[next]) - here).norm()
+                        <= self.params.waypoint_tolerance_m
+                {
+                    next += 1;
+                }
+                if self.is_trisearch()
+                    && self.params.replan_ticks > 0
+                    && (tick - started_tick).is_multiple_of(self.params.replan_ticks)
+                    && tick > started_tick
+                {
+                    let remaining = self.side_m * (last - next) as f64
+                        + (self.grid.point(plan.path[next.min(last)]) - here).norm();
+                    let current = self.mode.clone();
+                    self.choose_next(obs);
+                    let better = match &self.mode {
+                        Mode::Travel { plan: p, .. } => p.length_m + 0.5 * self.side_m < remaining,
+                        _ => false,
+                    };
+                    if !better {
+                        self.mode = current;
+                        self.my_claim = Some((target, planner::cost_dm(remaining)));
+                    }
+                    if let Mode::Travel { .. } = &self.mode
+                        && better
+                    {
+                        return Command::STOP;
+                    }
+                }
+                let waypoint = plan.path.get(next).copied().unwrap_or(target);
+                let final_leg = waypoint == target;
+                if let Mode::Travel { next: n, .. } = &mut self.mode {
+                    *n = next;
+                }
+                motion::drive(
+                    &obs.odometry,
+                    self.grid.point(waypoint),
+                    final_leg,
+                    &obs.sonar,
+                    &obs.neighbours,
+                    &self.params,
+                    &self.limits,
+                )
+            }
+        }
+    }
+
+    fn beacon(&self, obs: &Observation) -> Message {
+        let here = Self::position(obs);
+        let (near, name) = grid_near(&self.grid, here);
+        Message::Beacon(Beacon {
+            tick: obs.tick,
+            anchor: self.anchor,
+            flags: if self.phase == Phase::Consensus {
+                0
+            } else {
+                FLAG_SETTLED
+            },
+            pose_x_m: obs.odometry.x_m as f32,
+            pose_y_m: obs.odometry.y_m as f32,
+            pose_heading_rad: obs.odometry.heading_rad as f32,
+            origin_x_m: near.origin.x as f32,
+            origin_y_m: near.origin.y as f32,
+            angle_rad: near.angle_rad as f32,
+            origin_name: name,
+            bearings: obs
+                .neighbours
+                .iter()
+                .map(|n| (n.id, n.bearing_rad as f32))
+                .collect(),
+        })
+    }
+}
+
+impl Controller for Search {
+    fn step(&mut self, obs: &Observation, inbox: &[Received]) -> Reply {
+        let tick = obs.tick;
+        if obs.odometry.x_m.is_finite() && obs.odometry.y_m.is_finite() {
+            self.here = Self::position(obs);
+        }
+        self.history.record(tick, &obs.odometry, &obs.neighbours);
+        self.mapper.record(
+            tick,
+            &obs.odometry,
+            &obs.sonar,
+            &obs.neighbours,
+            self.limits.radius_m,
+            self.limits.sonar_max_m,
+            self.params.ray_memory_ticks,
+            self.params.hits_per_cell,
+        );
+        for r in inbox {
+            if let Some(message) = Message::decode(&r.payload) {
+                self.handle(r.from, message, tick);
+            }
+        }
+        for t in &obs.targets {
+            self.targets.insert(t.id);
+        }
+
+        let command = match self.phase {
+            Phase::Consensus => self.consensus_step(obs),
+            Phase::Search | Phase::Finished => {
+                if self.phase == Phase::Finished
+                    && self.mission == MissionKind::Targets
+                    && self.targets_total > 0
+                {
+                    Command::STOP
+                } else {
+                    let c = self.search_step(obs);
+                    let done = matches!(self.mode, Mode::Idle { .. })
+                        && mission::finished(
+                            self.mission,
+                            &self.map,
+                            self.targets.len(),
+                            self.targets_total,
+                        );
+                    let all_targets = self.mission == MissionKind::Targets
+                        && self.targets_total > 0
+                        && self.targets.len() >= self.targets_total as usize;
+                    self.phase = if done || all_targets {
+                        Phase::Finished
+                    } else {
+                        Phase::Search
+                    };
+                    if all_targets { Command::STOP } else { c }
+                }
+            }
+        };
+
+        let mut messages = Vec::new();
+        let offset = u64::from(self.id);
+        let beacon_every = if self.phase == Phase::Consensus {
+            STAGE1_BEACON_TICKS
+        } else {
+            self.params.beacon_ticks
+        };
+        if (tick + offset).is_multiple_of(beacon_every.max(1)) {
+            messages.push(self.beacon(obs));
+        }
+        if self.phase != Phase::Consensus {
+            self.sharer.outgoing(
+                &self.map,
+                self.anchor,
+                tick,
+                offset,
+                self.params.delta_ticks,
+                self.params.digest_ticks,
+                self.params.entries_per_packet,
+                &mut messages,
+            );
+            if self.is_trisearch()
+                && (tick + offset).is_multiple_of(INTENT_TICKS)
+                && let Some((target, cost_dm)) = self.my_claim
+            {
+                messages.push(Message::Intent {
+                    anchor: self.anchor,
+                    target,
+                    cost_dm,
+                });
+            }
+        }
+        if self.targets.len() != self.targets_sent
+            || (!self.targets.is_empty()
+                && (tick + offset).is_multiple_of(self.params.digest_ticks.max(1)))
+        {
+            self.targets_sent = self.targets.len();
+            messages.push(Message::Targets {
+                ids: self.targets.iter().copied().collect(),
+            });
+        }
+        Reply {
+            command,
+            outbox: messages
+                .into_iter()
+                .map(|m| Outgoing {
+                    payload: m.encode(),
+                })
+                .collect(),
+        }
+    }
+
+    fn telemetry(&self) -> Telemetry {
+        Telemetry {
+            phase: self.phase,
+            consensus_done_tick: self.consensus_done_tick,
+            grid: (self.phase != Phase::Consensus).then_some(self.grid),
+            map_vertices: u32::try_from(self.map.len()).unwrap_or(u32::MAX),
+            map_visited: u32::try_from(self.map.in_state(VertexState::Visited).count())
+                .unwrap_or(u32::MAX),
+            targets_known: u32::try_from(self.targets.len()).unwrap_or(u32::MAX),
+        }
+    }
+}

@@ -1,0 +1,101 @@
+//! Low-level motion (Sect. 4.4): drive towards a goal point with a reactive potential
+//! field, attraction to the goal plus repulsion from sonar echoes and from other robots
+//! (seen by range and bearing), with a small sideways term so that two robots meeting head
+//! on both swerve to their right instead of stopping in a symmetric deadlock.
+
+use nalgebra::{Point2, Vector2};
+use trisearch_lattice::normalize_angle;
+
+use crate::observation::{Command, NeighbourReading, OdometryPose, SonarReading};
+use crate::search::params::Params;
+
+/// The robot's own limits, from the context.
+#[derive(Debug, Clone, Copy)]
+pub struct Limits {
+    pub radius_m: f64,
+    pub max_speed_m_s: f64,
+    pub max_turn_rad_s: f64,
+    pub sonar_max_m: f64,
+}
+
+/// Turns in place towards `heading_rad` (used by the scan and by arrivals).
+pub fn turn_to(pose: &OdometryPose, heading_rad: f64, limits: &Limits) -> Command {
+    let err = normalize_angle(heading_rad - pose.heading_rad);
+    Command {
+        linear_m_s: 0.0,
+        angular_rad_s: (2.5 * err).clamp(-limits.max_turn_rad_s, limits.max_turn_rad_s),
+    }
+}
+
+/// One tick of potential-field driving to `goal`; `stop_at_goal` slows down to stop on it
+/// (a target vertex) instead of passing through (a waypoint).
+pub fn drive(
+    pose: &OdometryPose,
+    goal: Point2<f64>,
+    stop_at_goal: bool,
+    sonar: &[SonarReading],
+    neighbours: &[NeighbourReading],
+    params: &Params,
+    limits: &Limits,
+) -> Command {
+    let here = Point2::new(pose.x_m, pose.y_m);
+    let to_goal = goal - here;
+    let distance_m = to_goal.norm();
+    if !distance_m.is_finite() {
+        return Command::STOP;
+    }
+    let attraction = if distance_m > 1e-9 {
+        to_goal / distance_m
+    } else {
+        Vector2::zeros()
+    };
+    let mut force = attraction;
+    let mut front_clear_m = f64::INFINITY;
+    for s in sonar {
+        if !(s.range_m.is_finite() && s.bearing_rad.is_finite()) {
+            continue;
+        }
+        if s.bearing_rad.abs() < 0.6 {
+            front_clear_m = front_clear_m.min(s.range_m);
+        }
+        // Echoes beyond the goal do not matter: the robot stops before them.
+        if s.range_m < params.wall_influence_m && s.range_m < distance_m + 0.1 {
+            let a = pose.heading_rad + s.bearing_rad;
+            let away = -Vector2::new(a.cos(), a.sin());
+            let closeness = (params.wall_influence_m - s.range_m) / params.wall_influence_m;
+            force += away * params.wall_gain * closeness * closeness * 4.0;
+        }
+    }
+    for n in neighbours {
+        if !(n.range_m.is_finite() && n.bearing_rad.is_finite()) {
+            continue;
+        }
+        if n.range_m < params.robot_influence_m {
+            let a = pose.heading_rad + n.bearing_rad;
+            let towards = Vector2::new(a.cos(), a.sin());
+            // Only robots ahead (in the direction of travel) matter.
+            if towards.dot(&attraction) <= 0.0 {
+                continue;
+            }
+            let closeness = (params.robot_influence_m - n.range_m) / params.robot_influence_m;
+            let right = Vector2::new(towards.y, -towards.x);
+            force += (-towards + right * 0.8) * params.robot_gain * closeness;
+        }
+    }
+    let desired = force.y.atan2(force.x);
+    let err = normalize_angle(desired - pose.heading_rad);
+    let cruise = params.cruise_fraction * limits.max_speed_m_s;
+    let mut speed = cruise * err.cos().max(0.0).powi(2);
+    if stop_at_goal {
+        speed = speed.min(0.9 * distance_m + 0.04);
+    }
+    // Slow down when something is close ahead, down to a crawl at the robot's surface.
+    speed = speed.min((front_clear_m - 0.05).max(0.0) * 1.2 + 0.02);
+    if err.abs() > 1.2 {
+        speed = 0.0;
+    }
+    Command {
+        linear_m_s: speed.clamp(0.0, limits.max_speed_m_s),
+        angular_rad_s: (2.5 * err).clamp(-limits.max_turn_rad_s, limits.max_turn_rad_s),
+    }
+}
