@@ -3,8 +3,23 @@
 //! scheduler running each robot's controller on its own thread, the recorder and the
 //! ground-truth metrics.
 
+pub mod arena;
+pub mod drive;
+pub mod neighbour_grid;
+pub mod noise;
+pub mod odometry;
+pub mod physics;
+pub mod range_bearing;
+pub mod ray_grid;
+pub mod recorder;
+pub mod rng;
+pub mod sonar;
+pub mod targets;
 pub mod radio;
 pub mod error;
 pub mod scheduler;
 
+pub use arena::{Arena, ArenaConfig};
 pub use error::SimError;
+pub use physics::{ContactCounts, PhysicsConfig, PhysicsWorld, WheelMotion};
+pub use recorder::Recorder;
