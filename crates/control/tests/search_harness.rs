@@ -1,0 +1,292 @@
+//! The search controller on a tiny kinematic harness: robots with exact odometry in an
+//! empty plane, sonar that never echoes, range and bearing from the true poses, packets
+//! delivered the next tick. No physics; checks stage 1, naming, sharing and rule (4).
+
+use nalgebra::Point2;
+use trisearch_control::search::wire::Message;
+use trisearch_control::search::{Params, Search, Variant};
+use trisearch_control::{
+    Controller, ControllerContext, MissionKind, NeighbourReading, Observation, OdometryPose, Phase,
+    Received, SonarReading,
+};
+use trisearch_lattice::{Frame2, normalize_angle};
+
+const SONAR_DEG: [f64; 16] = [
+    90.0, 50.0, 30.0, 10.0, -10.0, -30.0, -50.0, -90.0, -90.0, -130.0, -150.0, -170.0, 170.0,
+    150.0, 130.0, 90.0,
+];
+
+fn context(id: u32, mission: MissionKind, targets_total: u32) -> ControllerContext {
+    ControllerContext {
+        id,
+        seed: 7 + u64::from(id),
+        tick_s: 0.1,
+        radius_m: 0.25,
+        wheel_base_m: 0.33,
+        max_speed_m_s: 0.4,
+        max_turn_rate_rad_s: 100f64.to_radians(),
+        sonar_min_range_m: 0.1,
+        sonar_max_range_m: 5.0,
+        comm_range_m: 10.0,
+        grid_side_m: 2.0,
+        sensing_range_m: 1.15,
+        mission,
+        targets_total,
+    }
+}
+
+struct Team {
+    robots: Vec<Search>,
+    start: Vec<Frame2>,
+    world: Vec<Frame2>,
+    inbox: Vec<Vec<Received>>,
+    tick: u64,
+    targets: Vec<Point2<f64>>,
+}
+
+impl Team {
+    fn new(
+        poses: &[(f64, f64, f64)],
+        variant: Variant,
+        mission: MissionKind,
+        targets: Vec<Point2<f64>>,
+    ) -> Team {
+        let total = targets.len() as u32;
+        Team {
+            robots: (0..poses.len())
+                .map(|id| Search::new(&context(id as u32, mission, total), Params::new(variant)))
+                .collect(),
+            start: poses
+                .iter()
+                .map(|p| Frame2::from_pose(p.0, p.1, p.2))
+                .collect(),
+            world: poses
+                .iter()
+                .map(|p| Frame2::from_pose(p.0, p.1, p.2))
+                .collect(),
+            inbox: vec![Vec::new(); poses.len()],
+            tick: 0,
+            targets,
+        }
+    }
+
+    fn observe(&self, id: usize) -> Observation {
+        let me = self.world[id];
+        let odom = self.start[id].inverse().compose(&me);
+        let neighbours = (0..self.world.len())
+            .filter(|&j| j != id)
+            .filter_map(|j| {
+                let rel = me
+                    .inverse()
+                    .apply_point(Point2::from(self.world[j].translation));
+                let range_m = rel.coords.norm();
+                (range_m <= 10.0).then(|| NeighbourReading {
+                    id: j as u32,
+                    range_m,
+                    bearing_rad: rel.y.atan2(rel.x),
+                })
+            })
+            .collect();
+        let targets = self
+            .targets
+            .iter()
+            .enumerate()
+            .filter_map(|(k, t)| {
+                let rel = me.inverse().apply_point(*t);
+                (rel.coords.norm() <= 1.15).then(|| trisearch_control::TargetReading {
+                    id: k as u32,
+                    range_m: rel.coords.norm(),
+                    bearing_rad: rel.y.atan2(rel.x),
+                })
+            })
+            .collect();
+        Observation {
+            tick: self.tick,
+            tick_s: 0.1,
+            odometry: OdometryPose {
+                x_m: odom.translation.x,
+                y_m: odom.translation.y,
+                heading_rad: odom.rotation_rad,
+            },
+            sonar: SONAR_DEG
+                .iter()
+                .map(|d| SonarReading {
+                    bearing_rad: d.to_radians(),
+                    range_m: 5.0,
+                })
+                .collect(),
+            neighbours,
+            targets,
+        }
+    }
+
+    /// One tick; `link(a, b)` says whether a packet from a reaches b.
+    fn step(&mut self, link: &dyn Fn(usize, usize) -> bool) {
+        let n = self.robots.len();
+        let mut next = vec![Vec::new(); n];
+        for id in 0..n {
+            let obs = self.observe(id);
+            let inbox = std::mem::take(&mut self.inbox[id]);
+            let reply = self.robots[id].step(&obs, &inbox);
+            let c = reply.command;
+            let w = &self.world[id];
+            let h = normalize_angle(w.rotation_rad + c.angular_rad_s * 0.1);
+            let t = w.translation + nalgebra::Vector2::new(h.cos(), h.sin()) * c.linear_m_s * 0.1;
+            self.world[id] = Frame2::new(t, h);
+            for out in reply.outbox {
+                for (to, slot) in next.iter_mut().enumerate() {
+                    if to != id && link(id, to) {
+                        slot.push(Received {
+                            from: id as u32,
+                            payload: out.payload.clone(),
+                        });
+                    }
+                }
+            }
+        }
+        self.inbox = next;
+        self.tick += 1;
+    }
+
+    fn run(&mut self, ticks: u64, link: &dyn Fn(usize, usize) -> bool) {
+        for _ in 0..ticks {
+            self.step(link);
+        }
+    }
+
+    /// A robot's grid in the world frame.
+    fn world_grid(&self, id: usize) -> Option<trisearch_lattice::Grid> {
+        self.robots[id]
+            .telemetry()
+            .grid
+            .map(|g| g.transformed(&self.start[id]))
+    }
+}
+
+fn everyone(_: usize, _: usize) -> bool {
+    true
+}
+
+#[test]
+fn three_robots_agree_on_one_lattice_with_one_naming() {
+    let mut team = Team::new(
+        &[(0.0, 0.0, 0.3), (4.0, 1.0, 2.0), (1.5, 5.0, -1.0)],
+        Variant::Trisearch,
+        MissionKind::Explore,
+        vec![],
+    );
+    team.run(400, &everyone);
+    let grids: Vec<_> = (0..3)
+        .map(|id| team.world_grid(id).expect("stage 1 over"))
+        .collect();
+    for id in 0..3 {
+        assert_ne!(team.robots[id].telemetry().phase, Phase::Consensus);
+        assert_eq!(
+            team.robots[id].anchor(),
+            0,
+            "robot {id} adopted the lowest naming"
+        );
+        assert!(grids[id].same_lattice(&grids[0], 0.05, 1f64.to_radians()));
+    }
+    // Same physical vertex, same name.
+    for p in [Point2::new(3.0, 3.0), Point2::new(-5.0, 8.0)] {
+        let names: Vec<_> = grids.iter().map(|g| g.nearest_vertex(p)).collect();
+        assert!(names.iter().all(|n| *n == names[0]), "{names:?}");
+    }
+}
+
+#[test]
+fn a_lone_robot_proceeds_after_the_timeout() {
+    let mut team = Team::new(
+        &[(0.0, 0.0, 0.0)],
+        Variant::Paper,
+        MissionKind::Explore,
+        vec![],
+    );
+    team.run(150, &everyone);
+    let t = team.robots[0].telemetry();
+    assert!(t.consensus_done_tick.is_some());
+    assert!(t.map_vertices > 6, "map making found the free neighbours");
+}
+
+#[test]
+fn maps_converge_across_a_relay_chain() {
+    // 0 – 1 – 2 in a line: 0 and 2 never hear each other directly.
+    let mut team = Team::new(
+        &[(0.0, 0.0, 0.0), (6.0, 0.0, 1.0), (12.0, 0.0, -2.0)],
+        Variant::Trisearch,
+        MissionKind::Explore,
+        vec![],
+    );
+    let chain = |a: usize, b: usize| a.abs_diff(b) == 1;
+    team.run(600, &chain);
+    let m0 = team.robots[0].map().clone();
+    let m2 = team.robots[2].map().clone();
+    assert_eq!(team.robots[2].anchor(), 0);
+    // Whatever 2 visited, 0 knows visited (relayed by 1).
+    for (v, r) in m2.iter() {
+        if r.last_visit_tick.is_some() {
+            assert!(
+                m0.get(v).is_some_and(|r0| r0.last_visit_tick.is_some()),
+                "{v:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_targets_mission_finishes_when_every_target_is_known() {
+    let mut team = Team::new(
+        &[(0.0, 0.0, 0.0), (3.0, 0.0, 0.0)],
+        Variant::Trisearch,
+        MissionKind::Targets,
+        vec![Point2::new(0.3, 0.2), Point2::new(3.2, -0.3)],
+    );
+    team.run(60, &everyone);
+    for id in 0..2 {
+        let t = team.robots[id].telemetry();
+        assert_eq!(
+            t.targets_known, 2,
+            "robot {id} knows both (one from its teammate)"
+        );
+        assert_eq!(t.phase, Phase::Finished);
+    }
+}
+
+#[test]
+fn garbage_packets_never_panic() {
+    let mut robot = Search::new(
+        &context(0, MissionKind::Explore, 0),
+        Params::new(Variant::Trisearch),
+    );
+    let mut state = 12345u64;
+    let mut obs = Observation {
+        tick_s: 0.1,
+        ..Observation::default()
+    };
+    for tick in 0..300u64 {
+        let payloads: Vec<Received> = (0..4)
+            .map(|k| {
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                let len = (state >> 59) as usize;
+                let mut bytes: Vec<u8> = (0..len)
+                    .map(|i| (state.rotate_left(i as u32 * 7) & 0xff) as u8)
+                    .collect();
+                if let Some(b) = bytes.first_mut() {
+                    *b = 0x31 + (k % 5) as u8;
+                }
+                Received {
+                    from: (state % 5) as u32,
+                    payload: bytes,
+                }
+            })
+            .collect();
+        obs.tick = tick;
+        let _ = robot.step(&obs, &payloads);
+        for p in &payloads {
+            let _ = Message::decode(&p.payload);
+        }
+    }
+}
