@@ -2,7 +2,9 @@
 
 use std::path::PathBuf;
 
+use clap::builder::PossibleValuesParser;
 use clap::{Args, Parser, Subcommand};
+use trisearch_control::algorithm_names;
 use trisearch_world::Overrides;
 use trisearch_world::spec::Mission;
 
@@ -21,7 +23,7 @@ pub enum Command {
     Validate(ValidateArgs),
     /// Print the JSON Schema of the world-file format.
     Schema,
-    /// Run a world (not built yet).
+    /// Simulate a world and print a summary (or one JSON object with --json).
     Run(RunArgs),
 }
 
@@ -41,6 +43,33 @@ pub struct RunArgs {
     pub world: PathBuf,
     #[command(flatten)]
     pub overrides: OverrideArgs,
+    /// Controller every robot runs.
+    #[arg(long, value_name = "NAME", default_value = DEFAULT_ALGORITHM,
+          value_parser = PossibleValuesParser::new(algorithm_names()))]
+    pub algorithm: String,
+    /// Bernoulli radio loss probability per packet and receiver, 0 to 1 (replaces the
+    /// world's `radio.loss`).
+    #[arg(long, value_name = "P", value_parser = parse_probability, allow_negative_numbers = true)]
+    pub loss: Option<f64>,
+    /// Print exactly one JSON object on stdout instead of the human summary.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The algorithm `run` uses without `--algorithm`.
+pub const DEFAULT_ALGORITHM: &str = "wander";
+
+fn parse_probability(text: &str) -> Result<f64, String> {
+    let value: f64 = text
+        .parse()
+        .map_err(|_| format!("`{text}` is not a number; expected a probability from 0 to 1"))?;
+    if (0.0..=1.0).contains(&value) {
+        Ok(value)
+    } else {
+        Err(format!(
+            "{value} is not a probability; expected a number from 0 to 1"
+        ))
+    }
 }
 
 /// Values that replace the world file's, validated like the file's own.

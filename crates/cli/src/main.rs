@@ -4,6 +4,7 @@
 mod args;
 mod run;
 mod schema;
+mod summary;
 mod validate;
 
 use std::process::ExitCode;

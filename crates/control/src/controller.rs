@@ -1,5 +1,7 @@
 //! The Controller trait an algorithm implements, and what it is told at start.
 
+use trisearch_lattice::Grid;
+
 use crate::observation::{Command, Observation, Outgoing, Received, RobotId};
 
 /// What the team is asked to do (mirrors the world file's `mission`).
@@ -39,11 +41,48 @@ pub struct Reply {
     pub outbox: Vec<Outgoing>,
 }
 
+/// Where a robot is in the paper's two stages.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Phase {
+    /// Stage 1: agreeing on the common grid (rules (1), (2)).
+    #[default]
+    Consensus,
+    /// Stage 2: visiting vertices (rules (4), (5)).
+    Search,
+    /// Nothing left to do: no unvisited vertex in its map (explore) or every target known
+    /// to be found (targets).
+    Finished,
+}
+
+/// What a controller reports to the simulator after each tick, for the run's end condition
+/// and its summary. Other robots never see it: it is the experimenter's view, like a log
+/// line, not a channel between robots.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Telemetry {
+    pub phase: Phase,
+    /// The tick at which this robot ended stage 1.
+    pub consensus_done_tick: Option<u64>,
+    /// The robot's grid, in its own odometry frame (the simulator maps it to the world with
+    /// the robot's true start pose, to count distinct grids).
+    pub grid: Option<Grid>,
+    /// Vertices in the robot's map, and how many of them it knows visited.
+    pub map_vertices: u32,
+    pub map_visited: u32,
+    /// Targets the robot knows to be found (by itself or by the team).
+    pub targets_known: u32,
+}
+
 /// An algorithm driving one robot. It runs on its own thread and owns all its state.
 pub trait Controller: Send {
     /// One control tick: read the observation and the packets delivered this tick, return
     /// the drive command and the broadcasts.
     fn step(&mut self, observation: &Observation, inbox: &[Received]) -> Reply;
+
+    /// The robot's progress after the last step. Controllers without stages (the
+    /// baselines) report the default: consensus never reached, nothing mapped.
+    fn telemetry(&self) -> Telemetry {
+        Telemetry::default()
+    }
 }
 
 /// Builds a controller for one robot.

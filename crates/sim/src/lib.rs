@@ -5,19 +5,20 @@
 
 pub mod arena;
 pub mod drive;
+pub mod error;
+pub mod metrics;
 pub mod neighbour_grid;
 pub mod noise;
 pub mod odometry;
 pub mod physics;
+pub mod radio;
 pub mod range_bearing;
 pub mod ray_grid;
 pub mod recorder;
 pub mod rng;
+pub mod scheduler;
 pub mod sonar;
 pub mod targets;
-pub mod radio;
-pub mod error;
-pub mod scheduler;
 
 pub use arena::{Arena, ArenaConfig};
 pub use error::SimError;

@@ -84,16 +84,23 @@ fn check_echo(outcomes: &[Outcome], tick: u64, skip: Option<u32>) {
         if Some(id as u32) == skip {
             continue;
         }
-        let Outcome::Stepped(reply) = outcome else {
+        let Outcome::Stepped(reply, _) = outcome else {
             panic!("robot {id} at tick {tick}: {outcome:?}");
         };
-        assert_eq!(reply.command.linear_m_s, id as f64, "reply order at tick {tick}");
+        assert_eq!(
+            reply.command.linear_m_s, id as f64,
+            "reply order at tick {tick}"
+        );
         assert_eq!(reply.command.angular_rad_s, tick as f64);
         let payload = &reply.outbox[0].payload;
         let steps = u64::from_le_bytes(payload[12..20].try_into().expect("8 bytes"));
         assert_eq!(steps, tick + 1, "robot {id} kept its own state");
         let inbox = u64::from_le_bytes(payload[20..28].try_into().expect("8 bytes"));
-        assert_eq!(inbox, u64::from(id as u32 % 3), "robot {id} got its own inbox");
+        assert_eq!(
+            inbox,
+            u64::from(id as u32 % 3),
+            "robot {id} got its own inbox"
+        );
     }
 }
 
@@ -117,7 +124,7 @@ fn a_thousand_robot_threads_run_100_ticks_and_stop() {
         let outcomes = pool.step(work(robots, tick)).expect("tick runs");
         assert_eq!(outcomes.len(), 1000);
         for (id, outcome) in outcomes.iter().enumerate() {
-            let Outcome::Stepped(reply) = outcome else {
+            let Outcome::Stepped(reply, _) = outcome else {
                 panic!("robot {id} at tick {tick}: {outcome:?}");
             };
             assert_eq!(reply.command.linear_m_s, (id + 10_000) as f64);
@@ -138,7 +145,9 @@ fn a_panicking_controller_is_contained() {
     for tick in 0..5 {
         check_echo(&pool.step(work(robots, tick)).expect("tick"), tick, None);
     }
-    let outcomes = pool.step(work(robots, 5)).expect("tick 5 survives the panic");
+    let outcomes = pool
+        .step(work(robots, 5))
+        .expect("tick 5 survives the panic");
     match &outcomes[1] {
         Outcome::Panicked(message) => assert!(message.contains("trips over its own wheels")),
         other => panic!("expected robot 1 to fail, got {other:?}"),
@@ -171,7 +180,7 @@ fn replies_are_in_id_order_under_timing_jitter() {
     for tick in 0..30 {
         let outcomes = pool.step(work(robots, tick)).expect("tick");
         for (id, outcome) in outcomes.iter().enumerate() {
-            let Outcome::Stepped(reply) = outcome else {
+            let Outcome::Stepped(reply, _) = outcome else {
                 panic!("robot {id}: {outcome:?}");
             };
             assert_eq!(reply.command.linear_m_s, (id + 100) as f64);
@@ -194,6 +203,6 @@ fn halted_robots_are_skipped() {
     .expect("threads start");
     pool.halt(2);
     let outcomes = pool.step(work(3, 0)).expect("tick");
-    assert!(matches!(outcomes[0], Outcome::Stepped(_)));
+    assert!(matches!(outcomes[0], Outcome::Stepped(..)));
     assert_eq!(outcomes[2], Outcome::Skipped);
 }

@@ -134,7 +134,7 @@ impl Controller for Wander {
             }
         };
         let mut outbox = Vec::new();
-        if observation.tick % self.heartbeat_every_ticks == 0 {
+        if observation.tick.is_multiple_of(self.heartbeat_every_ticks) {
             let beat = Heartbeat {
                 id: self.id,
                 tick: observation.tick,

@@ -13,6 +13,7 @@ use std::time::Duration;
 use crossbeam_channel::{Receiver, Sender, bounded, unbounded};
 use trisearch_control::{
     Controller, ControllerContext, ControllerFactory, Observation, Received, Reply, RobotId,
+    Telemetry,
 };
 
 use crate::SimError;
@@ -38,7 +39,7 @@ enum Request {
 }
 
 enum Response {
-    Stepped(Reply),
+    Stepped(Reply, Telemetry),
     Panicked(String),
 }
 
@@ -50,7 +51,7 @@ struct Worker {
 /// What happened to one robot in one tick.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Outcome {
-    Stepped(Reply),
+    Stepped(Reply, Telemetry),
     /// The controller panicked this tick, with its message; it never runs again.
     Panicked(String),
     /// The robot was not stepped (already failed or crashed).
@@ -120,11 +121,11 @@ impl AgentPool {
 
     /// Stops a robot's controller for good (a crash fault); its thread ends.
     pub fn halt(&mut self, id: RobotId) {
-        if let Some(running) = self.running.get_mut(id as usize) {
-            if *running {
-                *running = false;
-                let _ = self.workers[id as usize].requests.send(Request::Stop);
-            }
+        if let Some(running) = self.running.get_mut(id as usize)
+            && *running
+        {
+            *running = false;
+            let _ = self.workers[id as usize].requests.send(Request::Stop);
         }
     }
 
@@ -156,7 +157,7 @@ impl AgentPool {
                 .map_err(|_| SimError::Thread("every robot thread is gone".into()))?;
             let index = id as usize;
             outcomes[index] = match response {
-                Response::Stepped(reply) => Outcome::Stepped(reply),
+                Response::Stepped(reply, telemetry) => Outcome::Stepped(reply, telemetry),
                 Response::Panicked(message) => {
                     self.running[index] = false;
                     Outcome::Panicked(message)
@@ -197,17 +198,23 @@ fn robot_thread(
             jitter_state ^= std::time::SystemTime::now()
                 .duration_since(std::time::UNIX_EPOCH)
                 .map_or(0, |d| u64::from(d.subsec_nanos()));
-            jitter_state = jitter_state.wrapping_mul(6364136223846793005).wrapping_add(1);
+            jitter_state = jitter_state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1);
             let sleep_us = (jitter_state >> 33) % u64::from(options.timing_jitter_us);
             std::thread::sleep(Duration::from_micros(sleep_us));
         }
         let result = catch_unwind(AssertUnwindSafe(|| {
             let controller = controller.get_or_insert_with(|| factory(&context));
-            controller.step(&observation, &inbox)
+            let reply = controller.step(&observation, &inbox);
+            (reply, controller.telemetry())
         }));
         match result {
-            Ok(reply) => {
-                if responses.send((id, Response::Stepped(reply))).is_err() {
+            Ok((reply, telemetry)) => {
+                if responses
+                    .send((id, Response::Stepped(reply, telemetry)))
+                    .is_err()
+                {
                     return;
                 }
             }

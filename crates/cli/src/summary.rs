@@ -1,0 +1,243 @@
+//! The summary of a run: one JSON object (`--json`) with the keys researchers script
+//! against, and a short human-readable version. Fields an algorithm does not produce are
+//! `null`, never invented.
+
+use serde::Serialize;
+use trisearch_sim::radio::DropCounts;
+use trisearch_sim::scheduler::{FailedRobot, RunOutcome, RunReport};
+use trisearch_world::Mission;
+
+/// Packet counters of the whole team.
+#[derive(Debug, Serialize)]
+pub struct PacketSummary {
+    pub sent: u64,
+    pub delivered: u64,
+    pub dropped: u64,
+    /// Frame bytes put on the air.
+    pub bytes: u64,
+    pub delivered_bytes: u64,
+    pub duplicates: u64,
+    pub dropped_by_cause: DropCounts,
+}
+
+/// Contacts of robots with walls and with each other.
+#[derive(Debug, Serialize)]
+pub struct CollisionSummary {
+    pub robot_wall: u64,
+    pub robot_robot: u64,
+}
+
+/// The `--json` object; field order is the order printed.
+#[derive(Debug, Serialize)]
+pub struct Summary {
+    pub world: String,
+    pub seed: u64,
+    pub robots: usize,
+    pub algorithm: &'static str,
+    pub mission: Mission,
+    pub outcome: RunOutcome,
+    pub sim_time_s: f64,
+    pub consensus_time_s: Option<f64>,
+    pub grids: Option<usize>,
+    pub vertices_total: Option<usize>,
+    pub vertices_visited: Option<usize>,
+    pub vertex_coverage: Option<f64>,
+    pub coverage_complete_time_s: Option<f64>,
+    pub area_coverage: f64,
+    pub targets_total: usize,
+    pub targets_found: usize,
+    pub target_times_s: Vec<Option<f64>>,
+    pub idleness_mean_s: Option<f64>,
+    pub idleness_worst_s: Option<f64>,
+    pub distance_m: Vec<f64>,
+    pub collisions: CollisionSummary,
+    pub packets: PacketSummary,
+    pub failed_robots: Vec<FailedRobot>,
+    pub faults: usize,
+    pub wall_time_s: f64,
+    pub real_time_factor: f64,
+}
+
+/// Rounds a figure for printing so that summaries stay readable and stable.
+fn round(value: f64, decimals: i32) -> f64 {
+    let scale = 10f64.powi(decimals);
+    (value * scale).round() / scale
+}
+
+impl Summary {
+    pub fn new(report: &RunReport) -> Summary {
+        let total = report.radio.total();
+        let vertices = report.vertices.as_ref();
+        let patrol = report.mission == Mission::Patrol;
+        Summary {
+            world: report.world.clone(),
+            seed: report.seed,
+            robots: report.robots,
+            algorithm: report.algorithm,
+            mission: report.mission,
+            outcome: report.outcome,
+            sim_time_s: round(report.sim_time_s, 1),
+            consensus_time_s: report.consensus_time_s.map(|t| round(t, 1)),
+            grids: report.grids,
+            vertices_total: vertices.map(|v| v.total),
+            vertices_visited: vertices.map(|v| v.visited),
+            vertex_coverage: vertices.map(|v| round(v.coverage, 4)),
+            coverage_complete_time_s: vertices
+                .and_then(|v| v.complete_time_s)
+                .map(|t| round(t, 1)),
+            area_coverage: round(report.area_coverage, 4),
+            targets_total: report.targets_total,
+            targets_found: report.targets_found(),
+            target_times_s: report
+                .target_times_s
+                .iter()
+                .map(|t| t.map(|t| round(t, 1)))
+                .collect(),
+            idleness_mean_s: vertices
+                .filter(|_| patrol)
+                .map(|v| round(v.idleness_mean_s, 1)),
+            idleness_worst_s: vertices
+                .filter(|_| patrol)
+                .map(|v| round(v.idleness_worst_s, 1)),
+            distance_m: report.distance_m.iter().map(|d| round(*d, 2)).collect(),
+            collisions: CollisionSummary {
+                robot_wall: report.contacts.robot_wall,
+                robot_robot: report.contacts.robot_robot,
+            },
+            packets: PacketSummary {
+                sent: total.sent_packets,
+                delivered: total.delivered_packets,
+                dropped: total.dropped.total(),
+                bytes: total.sent_bytes,
+                delivered_bytes: total.delivered_bytes,
+                duplicates: total.duplicates,
+                dropped_by_cause: total.dropped,
+            },
+            failed_robots: report.failed_robots.clone(),
+            faults: report.faults.len(),
+            wall_time_s: round(report.wall_time_s, 3),
+            real_time_factor: round(report.real_time_factor(), 1),
+        }
+    }
+
+    /// A few lines for a person.
+    pub fn human(&self) -> String {
+        let mut lines = Vec::new();
+        lines.push(format!(
+            "{}: {} with {} robot{} ({}, seed {})",
+            self.world,
+            mission_name(self.mission),
+            self.robots,
+            if self.robots == 1 { "" } else { "s" },
+            self.algorithm,
+            self.seed
+        ));
+        lines.push(format!(
+            "  outcome    {} after {} simulated ({:.0}× real time)",
+            outcome_name(self.outcome),
+            minutes(self.sim_time_s),
+            self.real_time_factor
+        ));
+        lines.push(match (self.consensus_time_s, self.grids) {
+            (Some(t), Some(g)) => format!(
+                "  stage 1    {} , {g} grid{}",
+                minutes(t),
+                if g == 1 { "" } else { "s" }
+            ),
+            (None, Some(g)) => format!("  stage 1    not finished by every robot, {g} grid(s)"),
+            _ => "  stage 1    — (the algorithm builds no grid)".to_string(),
+        });
+        if let (Some(total), Some(visited), Some(coverage)) = (
+            self.vertices_total,
+            self.vertices_visited,
+            self.vertex_coverage,
+        ) {
+            let complete = self
+                .coverage_complete_time_s
+                .map_or(String::new(), |t| format!(", complete at {}", minutes(t)));
+            lines.push(format!(
+                "  vertices   {visited}/{total} visited ({:.1} %){complete}",
+                coverage * 100.0
+            ));
+        }
+        if let (Some(mean), Some(worst)) = (self.idleness_mean_s, self.idleness_worst_s) {
+            lines.push(format!(
+                "  idleness   mean {}, worst {}",
+                minutes(mean),
+                minutes(worst)
+            ));
+        }
+        lines.push(format!(
+            "  area       {:.1} % sensed",
+            self.area_coverage * 100.0
+        ));
+        if self.targets_total > 0 {
+            let times: Vec<String> = self
+                .target_times_s
+                .iter()
+                .map(|t| t.map_or("not found".to_string(), minutes))
+                .collect();
+            lines.push(format!(
+                "  targets    {}/{} found: {}",
+                self.targets_found,
+                self.targets_total,
+                times.join(", ")
+            ));
+        }
+        let total_m: f64 = self.distance_m.iter().sum();
+        lines.push(format!(
+            "  distance   {total_m:.1} m in all, {:.1} m per robot",
+            total_m / self.robots.max(1) as f64
+        ));
+        lines.push(format!(
+            "  contacts   robot–wall {}, robot–robot {}",
+            self.collisions.robot_wall, self.collisions.robot_robot
+        ));
+        lines.push(format!(
+            "  packets    {} sent, {} delivered, {} dropped, {:.1} kB on the air",
+            self.packets.sent,
+            self.packets.delivered,
+            self.packets.dropped,
+            self.packets.bytes as f64 / 1000.0
+        ));
+        if self.failed_robots.is_empty() {
+            lines.push("  failures   none".to_string());
+        } else {
+            for failed in &self.failed_robots {
+                lines.push(format!(
+                    "  failure    robot {} at {}: {}",
+                    failed.robot,
+                    minutes(failed.time_s),
+                    failed.reason
+                ));
+            }
+        }
+        lines.join("\n")
+    }
+}
+
+fn minutes(seconds: f64) -> String {
+    let whole = seconds.max(0.0).round() as u64;
+    if whole >= 60 {
+        format!("{} min {:02} s", whole / 60, whole % 60)
+    } else {
+        format!("{seconds:.1} s")
+    }
+}
+
+fn mission_name(mission: Mission) -> &'static str {
+    match mission {
+        Mission::Explore => "explore",
+        Mission::Targets => "targets",
+        Mission::Patrol => "patrol",
+    }
+}
+
+fn outcome_name(outcome: RunOutcome) -> &'static str {
+    match outcome {
+        RunOutcome::Complete => "search complete",
+        RunOutcome::TargetsFound => "all targets found",
+        RunOutcome::TimeLimit => "time limit reached",
+        RunOutcome::Stopped => "stopped (every robot failed)",
+    }
+}
