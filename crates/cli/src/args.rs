@@ -25,6 +25,9 @@ pub enum Command {
     Schema,
     /// Simulate a world and print a summary (or one JSON object with --json).
     Run(RunArgs),
+    /// Run a world over team sizes, seeds and algorithms and print a table like the
+    /// paper's Table I.
+    Sweep(SweepArgs),
 }
 
 #[derive(Debug, Args)]
@@ -57,7 +60,7 @@ pub struct RunArgs {
 }
 
 /// The algorithm `run` uses without `--algorithm`.
-pub const DEFAULT_ALGORITHM: &str = "wander";
+pub const DEFAULT_ALGORITHM: &str = "trisearch";
 
 fn parse_probability(text: &str) -> Result<f64, String> {
     let value: f64 = text
@@ -106,4 +109,83 @@ impl OverrideArgs {
             mission: self.mission,
         }
     }
+}
+
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// World file (JSON).
+    #[arg(value_name = "FILE")]
+    pub world: PathBuf,
+    /// Team sizes: a range `1-15` or a list `1,3,5`.
+    #[arg(long, value_name = "SIZES", default_value = "1-15", value_parser = parse_sizes)]
+    pub robots: TeamSizes,
+    /// Runs per team size and algorithm, with seeds first-seed, first-seed + 1, ...
+    #[arg(long, value_name = "N", default_value_t = 10)]
+    pub seeds: u32,
+    /// First seed.
+    #[arg(long = "first-seed", value_name = "S", default_value_t = 1)]
+    pub first_seed: u64,
+    /// Algorithms to compare (repeat the flag or separate with commas).
+    #[arg(long = "algorithm", value_name = "NAME", value_delimiter = ',',
+          default_value = "trisearch,paper",
+          value_parser = PossibleValuesParser::new(algorithm_names()))]
+    pub algorithms: Vec<String>,
+    /// Simulated time limit in seconds (replaces `time_limit_s`).
+    #[arg(
+        long = "time-limit",
+        value_name = "SECONDS",
+        allow_negative_numbers = true
+    )]
+    pub time_limit_s: Option<f64>,
+    /// Mission: explore, targets or patrol (replaces `mission`).
+    #[arg(long, value_name = "MISSION", value_parser = parse_mission)]
+    pub mission: Option<Mission>,
+    /// Runs carried out at once.
+    #[arg(long, value_name = "N", default_value_t = 2)]
+    pub jobs: usize,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = SweepFormat::Markdown)]
+    pub format: SweepFormat,
+    /// No progress dots on stderr.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Output formats of `sweep`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SweepFormat {
+    Markdown,
+    Csv,
+    Json,
+}
+
+/// Team sizes of a sweep, in the order given.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct TeamSizes(pub Vec<u32>);
+
+fn parse_sizes(text: &str) -> Result<TeamSizes, String> {
+    let bad =
+        || format!("`{text}` is not a team-size list; expected e.g. `1-15` or `1,3,5` (sizes ≥ 1)");
+    let mut sizes = Vec::new();
+    for part in text.split(',') {
+        let part = part.trim();
+        if let Some((low, high)) = part.split_once('-') {
+            let low: u32 = low.trim().parse().map_err(|_| bad())?;
+            let high: u32 = high.trim().parse().map_err(|_| bad())?;
+            if low == 0 || high < low {
+                return Err(bad());
+            }
+            sizes.extend(low..=high);
+        } else {
+            let size: u32 = part.parse().map_err(|_| bad())?;
+            if size == 0 {
+                return Err(bad());
+            }
+            sizes.push(size);
+        }
+    }
+    if sizes.is_empty() {
+        return Err(bad());
+    }
+    Ok(TeamSizes(sizes))
 }

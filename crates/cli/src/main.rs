@@ -5,6 +5,7 @@ mod args;
 mod run;
 mod schema;
 mod summary;
+mod sweep;
 mod validate;
 
 use std::process::ExitCode;
@@ -19,5 +20,6 @@ fn main() -> ExitCode {
         Command::Validate(args) => validate::main(&args),
         Command::Schema => schema::main(),
         Command::Run(args) => run::main(&args),
+        Command::Sweep(args) => sweep::main(&args),
     }
 }

@@ -43,6 +43,8 @@ pub struct Summary {
     pub vertices_visited: Option<usize>,
     pub vertex_coverage: Option<f64>,
     pub coverage_complete_time_s: Option<f64>,
+    /// Ground-truth vertices no robot stood on, `[x, y]` in world metres.
+    pub vertices_missed: Option<Vec<[f64; 2]>>,
     pub area_coverage: f64,
     pub targets_total: usize,
     pub targets_found: usize,
@@ -85,6 +87,12 @@ impl Summary {
             coverage_complete_time_s: vertices
                 .and_then(|v| v.complete_time_s)
                 .map(|t| round(t, 1)),
+            vertices_missed: vertices.map(|v| {
+                v.missed
+                    .iter()
+                    .map(|p| [round(p[0], 2), round(p[1], 2)])
+                    .collect()
+            }),
             area_coverage: round(report.area_coverage, 4),
             targets_total: report.targets_total,
             targets_found: report.targets_found(),

@@ -200,10 +200,11 @@ pub struct OdometrySpec {
     /// Default 0.0075 (MobileSim).
     pub distance_error_m_per_m: f64,
     /// Standard deviation of the heading error per degree turned, degrees per degree.
-    /// Default 0.01.
+    /// Default 0.0003 (a calibrated Pioneer: the paper saw no visible drift; see
+    /// docs/results.md for how coverage degrades with larger values).
     pub heading_error_deg_per_deg: f64,
     /// Standard deviation of the heading drift per metre travelled, degrees per metre.
-    /// Default 0.1.
+    /// Default 0 (unequal wheels; raise it to stress the team's odometry).
     pub heading_drift_deg_per_m: f64,
 }
 
@@ -211,8 +212,8 @@ impl Default for OdometrySpec {
     fn default() -> Self {
         Self {
             distance_error_m_per_m: 0.0075,
-            heading_error_deg_per_deg: 0.01,
-            heading_drift_deg_per_m: 0.1,
+            heading_error_deg_per_deg: 0.0003,
+            heading_drift_deg_per_m: 0.0,
         }
     }
 }

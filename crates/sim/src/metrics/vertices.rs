@@ -170,6 +170,15 @@ impl VertexTruth {
         (mean, worst)
     }
 
+    /// World positions of the vertices no robot stood on, in index order.
+    pub fn missed(&self) -> Vec<Point> {
+        self.visits
+            .iter()
+            .filter(|(_, times)| times.is_empty())
+            .map(|(v, _)| self.grid.point(*v))
+            .collect()
+    }
+
     pub fn grid(&self) -> &Grid {
         &self.grid
     }

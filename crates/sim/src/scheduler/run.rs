@@ -38,11 +38,11 @@ pub struct RunOptions {
     pub coverage_cell_m: Option<f64>,
     /// Seconds of simulated time between samples of the coverage curve.
     pub coverage_sample_s: f64,
-    /// Ground truth: a vertex counts when its clearance is at least this; default the
-    /// robot radius plus 10 cm.
+    /// Ground truth: a vertex must be visited when its clearance is at least this; default
+    /// the robots' own free margin plus [`GROUND_TRUTH_MARGIN_BAND_M`].
     pub vertex_margin_m: Option<f64>,
     /// Ground truth: a robot stood on a vertex when its true centre came this close;
-    /// default max(0.3 m, r / 5).
+    /// default r / 4.
     pub arrival_tolerance_m: Option<f64>,
 }
 
@@ -59,6 +59,16 @@ impl RunOptions {
         }
     }
 }
+
+/// Vertices whose clearance is within this band above the robots' free margin are not
+/// required by the ground truth: noisy sonar cannot tell them from blocked ones to the
+/// centimetre, so a robot may rightly leave them out of its map.
+pub const GROUND_TRUTH_MARGIN_BAND_M: f64 = 0.1;
+
+/// The ground truth accepts a visit this far from the vertex, as a fraction of the grid side:
+/// wider than the robots' own arrival tolerance, because a robot's odometry drifts and the
+/// robot only knows where it believes it stands.
+pub const GROUND_TRUTH_TOLERANCE_SIDE_FRACTION: f64 = 0.25;
 
 /// Why a run ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -140,6 +150,8 @@ pub struct VertexSummary {
     /// Mean and worst time between visits of a vertex (patrol's idleness).
     pub idleness_mean_s: f64,
     pub idleness_worst_s: f64,
+    /// World positions `[x, y]` of the vertices no robot stood on.
+    pub missed: Vec<[f64; 2]>,
 }
 
 /// What a robot knows of itself and its task at start.
@@ -339,12 +351,13 @@ pub fn run(world: &World, options: &RunOptions) -> Result<RunReport, SimError> {
             .find(|(id, _)| *id == largest[0])
             .map(|(_, g)| *g)
             .unwrap_or_else(|| world_grids[0].1);
-        let margin_m = options
-            .vertex_margin_m
-            .unwrap_or(world.robot.radius_m + 0.1);
+        let margin_m = options.vertex_margin_m.unwrap_or(
+            trisearch_control::search::free_margin_m(world.robot.radius_m)
+                + GROUND_TRUTH_MARGIN_BAND_M,
+        );
         let tolerance_m = options
             .arrival_tolerance_m
-            .unwrap_or((world.grid_side_m / 5.0).max(0.3));
+            .unwrap_or(GROUND_TRUTH_TOLERANCE_SIDE_FRACTION * world.grid_side_m);
         let mut truth = VertexTruth::new(world, &grid, margin_m, world.robot.radius_m, tolerance_m);
         truth.replay(arena.recorder(), tick_s);
         let (idleness_mean_s, idleness_worst_s) = truth.idleness_s(sim_time_s);
@@ -355,6 +368,7 @@ pub fn run(world: &World, options: &RunOptions) -> Result<RunReport, SimError> {
             complete_time_s: truth.complete_time_s(),
             idleness_mean_s,
             idleness_worst_s,
+            missed: truth.missed().iter().map(|p| [p.x, p.y]).collect(),
         }
     });
 

@@ -1,0 +1,286 @@
+//! `trisearch sweep WORLD`: many runs over team sizes, seeds and algorithms, summarised like
+//! the paper's Tables I and II (min, max, mean and standard deviation of the search time),
+//! plus the ground-truth coverage so a fast but incomplete search cannot hide.
+//!
+//! Runs are spread over `--jobs` worker threads (each run has its own robot threads); the
+//! results are sorted before printing, so the table does not depend on which run finished
+//! first.
+
+use std::process::ExitCode;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use trisearch_control::{Algorithm, algorithm};
+use trisearch_sim::scheduler::{RunOptions, RunOutcome, RunReport, run};
+use trisearch_world::{Overrides, World};
+
+use crate::args::{SweepArgs, SweepFormat};
+
+/// One run of the sweep, reduced to the figures the table needs.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct SweepRun {
+    pub algorithm: &'static str,
+    pub robots: u32,
+    pub seed: u64,
+    pub outcome: RunOutcome,
+    /// When the mission ended (time limit for incomplete runs).
+    pub sim_time_s: f64,
+    pub consensus_time_s: Option<f64>,
+    pub grids: Option<usize>,
+    pub vertex_coverage: Option<f64>,
+    pub coverage_complete_time_s: Option<f64>,
+    pub area_coverage: f64,
+}
+
+impl SweepRun {
+    fn new(report: &RunReport, robots: u32) -> SweepRun {
+        SweepRun {
+            algorithm: report.algorithm,
+            robots,
+            seed: report.seed,
+            outcome: report.outcome,
+            sim_time_s: report.sim_time_s,
+            consensus_time_s: report.consensus_time_s,
+            grids: report.grids,
+            vertex_coverage: report.vertices.as_ref().map(|v| v.coverage),
+            coverage_complete_time_s: report.vertices.as_ref().and_then(|v| v.complete_time_s),
+            area_coverage: report.area_coverage,
+        }
+    }
+
+    /// Whether the mission ended by itself (not by the time limit or failures).
+    pub fn finished(&self) -> bool {
+        matches!(
+            self.outcome,
+            RunOutcome::Complete | RunOutcome::TargetsFound
+        )
+    }
+}
+
+struct Job {
+    algorithm: &'static Algorithm,
+    robots: u32,
+    seed: u64,
+}
+
+pub fn main(args: &SweepArgs) -> ExitCode {
+    let mut algorithms = Vec::new();
+    for name in &args.algorithms {
+        match algorithm(name) {
+            Some(a) => algorithms.push(a),
+            None => {
+                eprintln!("trisearch sweep: unknown algorithm `{name}`");
+                return ExitCode::from(2);
+            }
+        }
+    }
+    // Validate every team size once up front, so a bad flag fails before hours of runs.
+    for &robots in &args.robots.0 {
+        if let Err(diagnostics) = load(args, robots, args.first_seed) {
+            eprintln!("{diagnostics}");
+            return ExitCode::from(2);
+        }
+    }
+    let mut jobs = Vec::new();
+    for algorithm in &algorithms {
+        for &robots in &args.robots.0 {
+            for k in 0..args.seeds {
+                jobs.push(Job {
+                    algorithm,
+                    robots,
+                    seed: args.first_seed + u64::from(k),
+                });
+            }
+        }
+    }
+    let next = AtomicUsize::new(0);
+    let results: Mutex<Vec<Result<SweepRun, String>>> = Mutex::new(Vec::new());
+    let workers = args.jobs.clamp(1, 64);
+    std::thread::scope(|scope| {
+        for _ in 0..workers {
+            scope.spawn(|| {
+                loop {
+                    let index = next.fetch_add(1, Ordering::SeqCst);
+                    let Some(job) = jobs.get(index) else { break };
+                    let result = load(args, job.robots, job.seed)
+                        .map_err(|d| d.to_string())
+                        .and_then(|world| {
+                            run(&world, &RunOptions::new(job.algorithm))
+                                .map(|report| SweepRun::new(&report, job.robots))
+                                .map_err(|e| e.to_string())
+                        });
+                    if !args.quiet {
+                        eprint!(".");
+                    }
+                    if let Ok(mut all) = results.lock() {
+                        all.push(result);
+                    }
+                }
+            });
+        }
+    });
+    if !args.quiet {
+        eprintln!();
+    }
+    let mut runs = Vec::new();
+    for result in results.into_inner().unwrap_or_default() {
+        match result {
+            Ok(run) => runs.push(run),
+            Err(message) => {
+                eprintln!("trisearch sweep: {message}");
+                return ExitCode::from(2);
+            }
+        }
+    }
+    let order = |name: &str| args.algorithms.iter().position(|a| a == name);
+    runs.sort_by(|a, b| {
+        (order(a.algorithm), a.robots, a.seed).cmp(&(order(b.algorithm), b.robots, b.seed))
+    });
+    let text = match args.format {
+        SweepFormat::Markdown => markdown(&runs, &args.algorithms, &args.robots.0),
+        SweepFormat::Csv => csv(&runs),
+        SweepFormat::Json => serde_json::to_string(&runs).unwrap_or_default(),
+    };
+    println!("{text}");
+    ExitCode::SUCCESS
+}
+
+fn load(args: &SweepArgs, robots: u32, seed: u64) -> Result<World, trisearch_world::Diagnostics> {
+    let overrides = Overrides {
+        robots: Some(robots),
+        seed: Some(seed),
+        time_limit_s: args.time_limit_s,
+        mission: args.mission,
+    };
+    trisearch_world::load_with(&args.world, &overrides)
+}
+
+/// Mean and sample standard deviation.
+fn mean_std(values: &[f64]) -> (f64, f64) {
+    if values.is_empty() {
+        return (f64::NAN, f64::NAN);
+    }
+    let n = values.len() as f64;
+    let mean = values.iter().sum::<f64>() / n;
+    let var = if values.len() > 1 {
+        values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)
+    } else {
+        0.0
+    };
+    (mean, var.sqrt())
+}
+
+fn fmt_min(seconds: f64) -> String {
+    if seconds.is_finite() {
+        format!("{:.2}", seconds / 60.0)
+    } else {
+        "—".to_string()
+    }
+}
+
+/// Formats one row cell from the runs of one team size.
+type RowFormatter = dyn Fn(&[&SweepRun]) -> String;
+
+/// One table per algorithm: a column per team size, rows as in the paper's Table I (search
+/// time in minutes over the runs that finished), then completion and coverage rows.
+pub fn markdown(runs: &[SweepRun], algorithms: &[String], robots: &[u32]) -> String {
+    let mut out = String::new();
+    for name in algorithms {
+        out.push_str(&format!("**{name}** — search time in minutes\n\n"));
+        let header: Vec<String> = robots.iter().map(u32::to_string).collect();
+        out.push_str(&format!("| robots | {} |\n", header.join(" | ")));
+        out.push_str(&format!("|---|{}\n", "---|".repeat(robots.len())));
+        let cells = |f: &RowFormatter| -> String {
+            robots
+                .iter()
+                .map(|&n| {
+                    let group: Vec<&SweepRun> = runs
+                        .iter()
+                        .filter(|r| r.algorithm == name && r.robots == n)
+                        .collect();
+                    f(&group)
+                })
+                .collect::<Vec<_>>()
+                .join(" | ")
+        };
+        let times = |group: &[&SweepRun]| -> Vec<f64> {
+            group
+                .iter()
+                .filter(|r| r.finished())
+                .map(|r| r.sim_time_s)
+                .collect()
+        };
+        let rows: [(&str, &RowFormatter); 8] = [
+            ("Min", &|g| {
+                fmt_min(times(g).into_iter().fold(f64::INFINITY, f64::min))
+            }),
+            ("Max", &|g| {
+                fmt_min(times(g).into_iter().fold(f64::NEG_INFINITY, f64::max))
+            }),
+            ("Average", &|g| fmt_min(mean_std(&times(g)).0)),
+            ("STD", &|g| fmt_min(mean_std(&times(g)).1)),
+            ("finished", &|g| {
+                format!("{}/{}", g.iter().filter(|r| r.finished()).count(), g.len())
+            }),
+            ("vertex coverage (min)", &|g| {
+                let worst = g
+                    .iter()
+                    .filter_map(|r| r.vertex_coverage)
+                    .fold(f64::INFINITY, f64::min);
+                if worst.is_finite() {
+                    format!("{:.1} %", worst * 100.0)
+                } else {
+                    "—".to_string()
+                }
+            }),
+            ("one grid", &|g| {
+                format!(
+                    "{}/{}",
+                    g.iter().filter(|r| r.grids == Some(1)).count(),
+                    g.len()
+                )
+            }),
+            ("stage 1 (s, mean)", &|g| {
+                let t: Vec<f64> = g.iter().filter_map(|r| r.consensus_time_s).collect();
+                let (mean, _) = mean_std(&t);
+                if mean.is_finite() {
+                    format!("{mean:.0}")
+                } else {
+                    "—".to_string()
+                }
+            }),
+        ];
+        for (label, f) in rows {
+            out.push_str(&format!("| {label} | {} |\n", cells(f)));
+        }
+        out.push('\n');
+    }
+    out
+}
+
+fn csv(runs: &[SweepRun]) -> String {
+    let mut out = String::from(
+        "algorithm,robots,seed,outcome,sim_time_s,consensus_time_s,grids,vertex_coverage,coverage_complete_time_s,area_coverage\n",
+    );
+    let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v}"));
+    for r in runs {
+        let outcome = serde_json::to_value(r.outcome)
+            .ok()
+            .and_then(|v| v.as_str().map(str::to_string))
+            .unwrap_or_default();
+        out.push_str(&format!(
+            "{},{},{},{},{},{},{},{},{},{}\n",
+            r.algorithm,
+            r.robots,
+            r.seed,
+            outcome,
+            r.sim_time_s,
+            opt(r.consensus_time_s),
+            r.grids.map_or(String::new(), |g| g.to_string()),
+            opt(r.vertex_coverage),
+            opt(r.coverage_complete_time_s),
+            r.area_coverage
+        ));
+    }
+    out
+}
