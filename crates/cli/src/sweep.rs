@@ -179,7 +179,7 @@ fn fmt_min(seconds: f64) -> String {
 }
 
 /// Formats one row cell from the runs of one team size.
-type RowFormatter = dyn Fn(&[&SweepRun]) -> String;
+type RowFormatter<'a> = dyn Fn(&[&SweepRun]) -> String + 'a;
 
 /// One table per algorithm: a column per team size, rows as in the paper's Table I (search
 /// time in minutes over the runs that finished), then completion and coverage rows.
@@ -190,7 +190,7 @@ pub fn markdown(runs: &[SweepRun], algorithms: &[String], robots: &[u32]) -> Str
         let header: Vec<String> = robots.iter().map(u32::to_string).collect();
         out.push_str(&format!("| robots | {} |\n", header.join(" | ")));
         out.push_str(&format!("|---|{}\n", "---|".repeat(robots.len())));
-        let cells = |f: &RowFormatter| -> String {
+        let cells = |f: &RowFormatter<'_>| -> String {
             robots
                 .iter()
                 .map(|&n| {
@@ -210,7 +210,7 @@ pub fn markdown(runs: &[SweepRun], algorithms: &[String], robots: &[u32]) -> Str
                 .map(|r| r.sim_time_s)
                 .collect()
         };
-        let rows: [(&str, &RowFormatter); 8] = [
+        let rows: [(&str, &RowFormatter<'_>); 8] = [
             ("Min", &|g| {
                 fmt_min(times(g).into_iter().fold(f64::INFINITY, f64::min))
             }),
