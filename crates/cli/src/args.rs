@@ -28,6 +28,9 @@ pub enum Command {
     /// Run a world over team sizes, seeds and algorithms and print a table like the
     /// paper's Table I.
     Sweep(SweepArgs),
+    /// Measure the simulator's speed (ticks per second, thread handshake) and peak memory
+    /// on generated open worlds with the wander baseline.
+    Bench(BenchArgs),
 }
 
 #[derive(Debug, Args)]
@@ -188,4 +191,17 @@ fn parse_sizes(text: &str) -> Result<TeamSizes, String> {
         return Err(bad());
     }
     Ok(TeamSizes(sizes))
+}
+
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Team sizes to measure: a range `1-15` or a list `15,100,1000`.
+    #[arg(long, value_name = "SIZES", default_value = "15,100,1000", value_parser = parse_sizes)]
+    pub robots: TeamSizes,
+    /// Ticks (of 100 ms) per measurement.
+    #[arg(long, value_name = "N", default_value_t = 300)]
+    pub ticks: u64,
+    /// Print one JSON object instead of a markdown table.
+    #[arg(long)]
+    pub json: bool,
 }

@@ -2,6 +2,7 @@
 //! outcomes into exit codes (0 success, 2 bad input, as clap does for bad flags).
 
 mod args;
+mod bench;
 mod run;
 mod schema;
 mod summary;
@@ -21,5 +22,6 @@ fn main() -> ExitCode {
         Command::Schema => schema::main(),
         Command::Run(args) => run::main(&args),
         Command::Sweep(args) => sweep::main(&args),
+        Command::Bench(args) => bench::main(&args),
     }
 }

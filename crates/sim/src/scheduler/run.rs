@@ -116,8 +116,11 @@ pub struct RunReport {
     /// When the last robot ended stage 1 (None when some robot never did, or the
     /// algorithm has no stage 1).
     pub consensus_time_s: Option<f64>,
-    /// Number of distinct grids the team ended with (None without stage 1).
+    /// Number of distinct grids the team ended stage 1 with (None without stage 1).
     pub grids: Option<usize>,
+    /// Number of distinct grids at the end of the run (groups that met later may have
+    /// merged their grids).
+    pub grids_final: Option<usize>,
     /// Ground-truth vertex coverage of the largest group's grid (None without a grid).
     pub vertices: Option<VertexSummary>,
     pub recorder: Recorder,
@@ -226,6 +229,8 @@ pub fn run(world: &World, options: &RunOptions) -> Result<RunReport, SimError> {
     let mut listening = vec![true; robots];
     let mut applied = AppliedFaults::new(robots);
     let mut telemetry = vec![Telemetry::default(); robots];
+    // Each robot's grid as it ended stage 1 (the grid count is taken from these).
+    let mut stage1_grids: Vec<Option<trisearch_lattice::Grid>> = vec![None; robots];
     let max_ticks = (world.time_limit_s / tick_s).round().max(1.0) as u64;
 
     // What the robots sense at their start poses counts too.
@@ -270,6 +275,9 @@ pub fn run(world: &World, options: &RunOptions) -> Result<RunReport, SimError> {
             commands[id] = Command::STOP;
             match outcome {
                 Outcome::Stepped(reply, reported) => {
+                    if stage1_grids[id].is_none() {
+                        stage1_grids[id] = reported.grid;
+                    }
                     telemetry[id] = reported;
                     if !faults.is_immobile(robot) {
                         commands[id] = reply.command;
@@ -345,6 +353,11 @@ pub fn run(world: &World, options: &RunOptions) -> Result<RunReport, SimError> {
         })
         .collect();
     let groups = distinct_grids(&world_grids);
+    let stage1_world_grids: Vec<(usize, trisearch_lattice::Grid)> = stage1_grids
+        .iter()
+        .enumerate()
+        .filter_map(|(id, g)| g.map(|g| (id, grid_in_world(&g, &world.robot_poses[id]))))
+        .collect();
     let vertices = groups.first().map(|largest| {
         let grid = world_grids
             .iter()
@@ -391,7 +404,8 @@ pub fn run(world: &World, options: &RunOptions) -> Result<RunReport, SimError> {
         targets_total: world.targets.len(),
         target_times_s: targets.times_s().to_vec(),
         consensus_time_s: consensus_time_s.filter(|_| !world_grids.is_empty()),
-        grids: (!world_grids.is_empty()).then_some(groups.len()),
+        grids: (!stage1_world_grids.is_empty()).then(|| distinct_grids(&stage1_world_grids).len()),
+        grids_final: (!world_grids.is_empty()).then_some(groups.len()),
         vertices,
         recorder: arena.recorder().clone(),
         wall_time_s: started.elapsed().as_secs_f64(),
