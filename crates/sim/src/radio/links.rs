@@ -1,8 +1,5 @@
-//! Which robots a transmission can physically reach this tick: the deterministic part of the
-//! medium (range, blackouts, partitions, line of sight), and the receivers in range found
-//! with a uniform spatial hash so that a thousand robots do not cost N² distance checks.
-
-use std::collections::HashMap;
+//! The deterministic part of the medium: line of sight, blackout windows and scheduled
+//! partitions. (Receivers in range come from the simulator's neighbour grid.)
 
 use trisearch_control::RobotId;
 use trisearch_world::Point;
@@ -20,63 +17,6 @@ pub struct OpenSpace;
 impl LineOfSight for OpenSpace {
     fn blocked(&self, _from: Point, _to: Point) -> bool {
         false
-    }
-}
-
-/// Robots bucketed into square cells of the communication range.
-#[derive(Debug, Default)]
-pub struct RangeIndex {
-    cell_m: f64,
-    cells: HashMap<(i64, i64), Vec<RobotId>>,
-}
-
-impl RangeIndex {
-    /// Rebuilds the index for this tick's positions of the robots that can receive.
-    pub fn rebuild(&mut self, cell_m: f64, positions: &[Point], listening: &[bool]) {
-        self.cell_m = cell_m;
-        for bucket in self.cells.values_mut() {
-            bucket.clear();
-        }
-        for (id, position) in positions.iter().enumerate() {
-            if listening.get(id).copied().unwrap_or(false) {
-                let key = self.cell_of(position);
-                // Robot ids are u32 throughout the simulator.
-                self.cells.entry(key).or_default().push(id as RobotId);
-            }
-        }
-    }
-
-    fn cell_of(&self, p: &Point) -> (i64, i64) {
-        (
-            (p.x / self.cell_m).floor() as i64,
-            (p.y / self.cell_m).floor() as i64,
-        )
-    }
-
-    /// Ids of listening robots other than `sender` within `range_m` of `center`, ascending.
-    pub fn within(
-        &self,
-        sender: RobotId,
-        center: &Point,
-        range_m: f64,
-        positions: &[Point],
-        out: &mut Vec<RobotId>,
-    ) {
-        out.clear();
-        let (cx, cy) = self.cell_of(center);
-        for dx in -1..=1 {
-            for dy in -1..=1 {
-                let Some(bucket) = self.cells.get(&(cx + dx, cy + dy)) else {
-                    continue;
-                };
-                out.extend(bucket.iter().copied().filter(|&id| {
-                    id != sender && (positions[id as usize] - center).norm() <= range_m
-                }));
-            }
-        }
-        // Bucket order depends on the map; sorting makes every later random draw happen in
-        // receiver-id order.
-        out.sort_unstable();
     }
 }
 
@@ -105,31 +45,6 @@ fn group_of(partition: &PartitionSpec, robot: RobotId) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn range_index_finds_exactly_the_robots_in_range() {
-        let positions: Vec<Point> = (0..50)
-            .map(|i| Point::new(f64::from(i) * 0.7, f64::from(i % 7) * 1.3))
-            .collect();
-        let listening = vec![true; positions.len()];
-        let mut index = RangeIndex::default();
-        index.rebuild(4.0, &positions, &listening);
-        let mut found = Vec::new();
-        for sender in 0..positions.len() {
-            index.within(
-                sender as RobotId,
-                &positions[sender],
-                4.0,
-                &positions,
-                &mut found,
-            );
-            let brute: Vec<RobotId> = (0..positions.len())
-                .filter(|&j| j != sender && (positions[j] - positions[sender]).norm() <= 4.0)
-                .map(|j| j as RobotId)
-                .collect();
-            assert_eq!(found, brute, "sender {sender}");
-        }
-    }
 
     #[test]
     fn robots_in_no_group_form_their_own_group() {

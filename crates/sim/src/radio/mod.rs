@@ -21,8 +21,11 @@ use trisearch_control::{Outgoing, Received, RobotId};
 use trisearch_world::Point;
 use trisearch_world::spec::RadioSpec;
 
+use crate::neighbour_grid::NeighbourGrid;
+use crate::noise::standard_normal;
+
 pub use links::{LineOfSight, OpenSpace};
-use links::{RangeIndex, in_any_window, partitioned};
+use links::{in_any_window, partitioned};
 use loss::LossModel;
 pub use stats::{DropCounts, RadioStats, RobotRadioStats};
 
@@ -65,7 +68,7 @@ pub struct Medium {
     in_flight: Vec<InFlight>,
     next_order: u64,
     stats: RadioStats,
-    range_index: RangeIndex,
+    neighbours: NeighbourGrid,
     receivers: Vec<RobotId>,
 }
 
@@ -90,7 +93,7 @@ impl Medium {
             in_flight: Vec::new(),
             next_order: 0,
             stats: RadioStats::new(robot_count),
-            range_index: RangeIndex::default(),
+            neighbours: NeighbourGrid::default(),
             receivers: Vec::new(),
         }
     }
@@ -130,8 +133,8 @@ impl Medium {
         line_of_sight: &dyn LineOfSight,
     ) {
         let t_s = tick as f64 * self.tick_s;
-        self.range_index
-            .rebuild(self.comm_range_m.max(1e-6), positions, listening);
+        self.neighbours
+            .rebuild(positions, self.comm_range_m.max(1e-6));
         let blackout = in_any_window(&self.spec.blackouts, t_s);
         for sender in 0..self.queues.len() {
             let frames = self.dequeue_allowed(sender);
@@ -140,13 +143,10 @@ impl Medium {
             }
             let sender_id = sender as RobotId;
             let mut receivers = std::mem::take(&mut self.receivers);
-            self.range_index.within(
-                sender_id,
-                &positions[sender],
-                self.comm_range_m,
-                positions,
-                &mut receivers,
-            );
+            self.neighbours
+                .within(sender, self.comm_range_m, positions, &mut receivers);
+            // Crashed robots hear nothing (and are not counted as drops).
+            receivers.retain(|&r| listening.get(r as usize).copied().unwrap_or(false));
             for bytes in frames {
                 let robot = &mut self.stats.per_robot[sender];
                 robot.sent_packets += 1;
@@ -319,11 +319,4 @@ impl Medium {
     pub fn pending(&self) -> usize {
         self.in_flight.len() + self.queues.iter().map(|q| q.frames.len()).sum::<usize>()
     }
-}
-
-/// A standard normal draw (Box–Muller), portable across platforms.
-fn standard_normal(rng: &mut Pcg64) -> f64 {
-    let u1: f64 = rng.random::<f64>().max(f64::MIN_POSITIVE);
-    let u2: f64 = rng.random::<f64>();
-    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
 }
