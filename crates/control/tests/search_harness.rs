@@ -290,3 +290,97 @@ fn garbage_packets_never_panic() {
         }
     }
 }
+
+/// A connected random layout of `n` robots in a 30 m × 20 m area (radio range 10 m), at
+/// least 1.5 m apart, from a small deterministic generator.
+fn connected_layout(n: usize, seed: u64) -> Vec<(f64, f64, f64)> {
+    let mut state = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    loop {
+        let mut poses: Vec<(f64, f64, f64)> = Vec::new();
+        while poses.len() < n {
+            let p = (
+                30.0 * next(),
+                20.0 * next(),
+                std::f64::consts::TAU * next() - std::f64::consts::PI,
+            );
+            if poses.iter().all(|q| (q.0 - p.0).hypot(q.1 - p.1) >= 1.5) {
+                poses.push(p);
+            }
+        }
+        let mut reached = vec![false; n];
+        reached[0] = true;
+        let mut frontier = vec![0];
+        while let Some(a) = frontier.pop() {
+            for b in 0..n {
+                if !reached[b] && (poses[a].0 - poses[b].0).hypot(poses[a].1 - poses[b].1) <= 9.0 {
+                    reached[b] = true;
+                    frontier.push(b);
+                }
+            }
+        }
+        if reached.iter().all(|r| *r) {
+            return poses;
+        }
+    }
+}
+
+/// Issue 5: a large connected team (only neighbours within range hear each other, so the
+/// graph has cycles and several hops) ends stage 1 on one lattice with one naming. With
+/// rule (1) representatives taken near the own value, such teams froze in twisted states
+/// and every robot timed out at 120 s on its own grid.
+#[test]
+fn a_large_connected_team_agrees_on_one_lattice() {
+    let mut failures = Vec::new();
+    for seed in 1..=4u64 {
+        let n = 10 + seed as usize; // 11 to 14 robots
+        let poses = connected_layout(n, seed);
+        let mut team = Team::new(&poses, Variant::Trisearch, MissionKind::Explore, vec![]);
+        // Packets reach only robots within the radio range (at the sender's true pose).
+        for _ in 0..400 {
+            let world = team.world.clone();
+            let in_range = move |a: usize, b: usize| {
+                (world[a].translation - world[b].translation).norm() <= 10.0
+            };
+            team.step(&in_range);
+        }
+        let done: Vec<u64> = (0..n)
+            .filter_map(|id| team.robots[id].telemetry().consensus_done_tick)
+            .collect();
+        if done.len() < n {
+            failures.push(format!(
+                "seed {seed}: {} of {n} robots ended stage 1",
+                done.len()
+            ));
+            continue;
+        }
+        let latest = done.iter().copied().max().unwrap_or(0);
+        if latest > 300 {
+            failures.push(format!("seed {seed}: stage 1 took {latest} ticks"));
+        }
+        let grids: Vec<_> = (0..n).filter_map(|id| team.world_grid(id)).collect();
+        for id in 0..n {
+            if !grids[id].same_lattice(&grids[0], 0.1, 1.5f64.to_radians()) {
+                failures.push(format!("seed {seed}: robot {id} on another lattice"));
+            }
+            if team.robots[id].anchor() != 0 {
+                failures.push(format!(
+                    "seed {seed}: robot {id} names by {}",
+                    team.robots[id].anchor()
+                ));
+            }
+        }
+        for p in [Point2::new(5.0, 5.0), Point2::new(25.0, 15.0)] {
+            let names: Vec<_> = grids.iter().map(|g| g.nearest_vertex(p)).collect();
+            if names.iter().any(|v| *v != names[0]) {
+                failures.push(format!("seed {seed}: names of {p:?} differ: {names:?}"));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}

@@ -10,8 +10,8 @@ use std::collections::{BTreeMap, VecDeque};
 
 use nalgebra::{Point2, Vector2};
 use trisearch_lattice::{
-    Frame2, Grid, OriginAveraging, VertexIndex, lattice_angle_difference, normalize_angle,
-    odometry_frame_from_neighbour, relative_frame_from_range_bearing,
+    Frame2, Grid, VertexIndex, angle_representative_near, lattice_angle_difference,
+    normalize_angle, odometry_frame_from_neighbour, relative_frame_from_range_bearing,
 };
 
 use crate::observation::{NeighbourReading, OdometryPose, RobotId};
@@ -67,6 +67,10 @@ pub struct Neighbour {
     pub grid: Grid,
     pub origin_name: VertexIndex,
     pub anchor: RobotId,
+    /// Its stage-1 leader, hops to it, and its copy of the leader's grid (own frame).
+    pub leader: RobotId,
+    pub leader_hops: u8,
+    pub reference: Grid,
     pub settled: bool,
     pub heard_tick: u64,
     /// Its position in my odometry frame at `heard_tick`.
@@ -77,6 +81,11 @@ impl Neighbour {
     /// Its grid in my odometry frame, still with the origin near it (named `origin_name`).
     pub fn grid_in_my_frame(&self) -> Grid {
         self.grid.transformed(&self.frame)
+    }
+
+    /// Its copy of the leader's grid in my odometry frame.
+    pub fn reference_in_my_frame(&self) -> Grid {
+        self.reference.transformed(&self.frame)
     }
 }
 
@@ -111,6 +120,14 @@ impl Neighbours {
             f64::from(beacon.angle_rad),
             side_m,
         );
+        let reference = Grid::new(
+            Point2::new(
+                f64::from(beacon.ref_origin_x_m),
+                f64::from(beacon.ref_origin_y_m),
+            ),
+            f64::from(beacon.ref_angle_rad),
+            side_m,
+        );
         let sample = history.at(beacon.tick).and_then(|mine| {
             let seen = mine.neighbours.iter().find(|n| n.id == from)?;
             let back = beacon.bearings.iter().find(|(id, _)| *id == my_id)?;
@@ -132,6 +149,9 @@ impl Neighbours {
             grid,
             origin_name: beacon.origin_name,
             anchor: beacon.anchor,
+            leader: beacon.leader,
+            leader_hops: beacon.leader_hops,
+            reference,
             settled: false,
             heard_tick: now_tick,
             position: Point2::origin(),
@@ -167,6 +187,9 @@ impl Neighbours {
         entry.grid = grid;
         entry.origin_name = beacon.origin_name;
         entry.anchor = beacon.anchor;
+        entry.leader = beacon.leader;
+        entry.leader_hops = beacon.leader_hops;
+        entry.reference = reference;
         entry.settled = beacon.flags & FLAG_SETTLED != 0;
         entry.heard_tick = now_tick;
         entry.position = entry
@@ -190,16 +213,82 @@ impl Neighbours {
 
 /// Rule (1) over the active neighbours; returns the new grid and whether every one of
 /// them already agreed with `mine` within the tolerances (and there was at least one).
-pub fn rule_one(mine: &Grid, others: &[Grid], tol_m: f64, tol_rad: f64) -> (Grid, bool) {
+///
+/// θ is only defined modulo 60° and q modulo lattice vectors, so every value is first
+/// replaced by its representative nearest to `reference`, the leader's grid as this robot
+/// knows it (see [`Leadership`]), and then plainly averaged. Taking representatives near
+/// the robot's *own* value instead (what `OriginAveraging::NearestRepresentative` does) has
+/// stable "twisted" equilibria on graphs with cycles: around a loop of robots every
+/// neighbour pair is a fraction of a cell apart, each robot is the mean of representatives
+/// on opposite sides of it, and nobody moves again (seen with 14 robots on paper-528: gaps
+/// of 0.4–0.9 m frozen for 100 s). With one common reference all robots pick consistent
+/// representatives, the update is the linear average of points in one convex cell, and it
+/// converges on any connected graph.
+pub fn rule_one(
+    mine: &Grid,
+    others: &[Grid],
+    reference: &Grid,
+    tol_m: f64,
+    tol_rad: f64,
+) -> (Grid, bool) {
     let agree = !others.is_empty()
         && others.iter().all(|g| {
             lattice_angle_difference(g.angle_rad, mine.angle_rad) <= tol_rad
                 && mine.origin_gap(g).norm() <= tol_m
         });
+    let mut angle_sum_rad = 0.0;
+    let mut origin_sum = nalgebra::Vector2::zeros();
+    for g in std::iter::once(mine).chain(others) {
+        angle_sum_rad += angle_representative_near(g.angle_rad, reference.angle_rad);
+        origin_sum += g.origin_representative_near(reference.origin).coords;
+    }
+    let count = (others.len() + 1) as f64;
     (
-        mine.consensus_mean(others.iter(), OriginAveraging::NearestRepresentative),
+        Grid {
+            origin: (origin_sum / count).into(),
+            angle_rad: angle_sum_rad / count,
+            side_m: mine.side_m,
+        },
         agree,
     )
+}
+
+/// Hops beyond which a leader claim is dropped: a leader that left the team is then
+/// forgotten within this many rounds instead of being counted up forever.
+pub const MAX_LEADER_HOPS: u8 = 24;
+
+/// The stage-1 leader of a robot: the lowest id reachable through the team (a min-flood
+/// with hop counts), and that leader's grid carried hop by hop into the own frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Leadership {
+    pub leader: RobotId,
+    pub hops: u8,
+    pub reference: Grid,
+}
+
+impl Leadership {
+    /// The best claim among the own (leader = self, reference = own grid) and those of the
+    /// active neighbours, by (leader, hops, neighbour id): deterministic.
+    pub fn choose<'a>(
+        my_id: RobotId,
+        mine: &Grid,
+        neighbours: impl Iterator<Item = (RobotId, &'a Neighbour)>,
+    ) -> Leadership {
+        let own = Leadership {
+            leader: my_id,
+            hops: 0,
+            reference: *mine,
+        };
+        neighbours
+            .filter(|(_, n)| n.leader_hops < MAX_LEADER_HOPS && n.leader < my_id)
+            .min_by_key(|(id, n)| (n.leader, n.leader_hops, *id))
+            .map(|(_, n)| Leadership {
+                leader: n.leader,
+                hops: n.leader_hops + 1,
+                reference: n.reference_in_my_frame(),
+            })
+            .unwrap_or(own)
+    }
 }
 
 /// The own grid as a beacon carries it: origin moved to the vertex nearest to the robot,

@@ -19,11 +19,11 @@ pub mod wire;
 use std::collections::BTreeSet;
 
 use nalgebra::Point2;
-use trisearch_lattice::{Grid, TopoMap, VertexIndex, VertexState};
+use trisearch_lattice::{Grid, TopoMap, VertexIndex, VertexState, lattice_angle_difference};
 
 use crate::controller::{Controller, ControllerContext, MissionKind, Phase, Reply, Telemetry};
 use crate::observation::{Command, Observation, Outgoing, Received, RobotId};
-use consensus::{History, Neighbours, grid_near, rule_one};
+use consensus::{History, Leadership, Neighbours, grid_near, rule_one};
 use mapping::{Mapper, Verdict};
 use motion::Limits;
 pub use params::{Params, Variant, arrival_tolerance_m, free_margin_m};
@@ -80,6 +80,10 @@ pub struct Search {
     consensus_done_tick: Option<u64>,
     grid: Grid,
     anchor: RobotId,
+    /// Stage 1: the leader whose grid picks the representatives of rule (1).
+    leadership: Leadership,
+    /// Rounds since the leader last changed.
+    leader_rounds: u32,
     agree_count: u32,
     history: History,
     neighbours: Neighbours,
@@ -128,6 +132,12 @@ impl Search {
             // Stage 1 starts from q = own position, θ = own heading (both 0 in odometry).
             grid: Grid::new(Point2::origin(), 0.0, side_m),
             anchor: context.id,
+            leadership: Leadership {
+                leader: context.id,
+                hops: 0,
+                reference: Grid::new(Point2::origin(), 0.0, side_m),
+            },
+            leader_rounds: 0,
             agree_count: 0,
             history: History::default(),
             neighbours: Neighbours::default(),
@@ -311,23 +321,72 @@ impl Search {
                     .active(since, MIN_FRAME_SAMPLES)
                     .map(|(_, n)| n.grid_in_my_frame())
                     .collect();
+                let previous_leader = self.leadership.leader;
+                self.leadership = Leadership::choose(
+                    self.id,
+                    &self.grid,
+                    self.neighbours.active(since, MIN_FRAME_SAMPLES),
+                );
+                if self.leadership.leader == previous_leader {
+                    self.leader_rounds = self.leader_rounds.saturating_add(1);
+                } else {
+                    self.leader_rounds = 0;
+                }
+                let leader = self.leadership.leader;
+                let same_leader = self
+                    .neighbours
+                    .active(since, MIN_FRAME_SAMPLES)
+                    .all(|(_, n)| n.leader == leader);
+                let reference = self.leadership.reference;
                 let (next, agree) = rule_one(
                     &self.grid,
                     &others,
+                    &reference,
                     self.params.agree_tol_m,
                     self.params.agree_tol_rad,
                 );
+                // Local agreement alone is not enough: two parts of the team joined by a
+                // thin link can each agree internally while still far apart. So the robot
+                // must also share its neighbours' leader and agree with the leader's grid
+                // as relayed to it (within a looser tolerance: relaying adds each hop's
+                // frame error).
+                let near_leader = lattice_angle_difference(reference.angle_rad, next.angle_rad)
+                    <= self.params.leader_tol_rad
+                    && next.origin_gap(&reference).norm()
+                        <= self.params.leader_tol_sides * self.side_m;
                 self.grid = next;
-                self.agree_count = if agree { self.agree_count + 1 } else { 0 };
+                self.agree_count = if agree && same_leader && near_leader {
+                    self.agree_count + 1
+                } else {
+                    0
+                };
             }
         }
         // Rule (2): drive to the nearest vertex of the current grid.
         let goal = self.grid.nearest_point(here);
         let on_vertex = (goal - here).norm() <= self.arrival_m;
         let elapsed_s = tick as f64 * self.tick_s;
-        let alone = self.neighbours.by_id.is_empty() && elapsed_s >= self.params.alone_timeout_s;
-        let agreed = self.agree_count >= self.params.agree_rounds;
-        if on_vertex && (agreed || alone || elapsed_s >= self.params.consensus_timeout_s) {
+        let alone_ticks = (self.params.alone_timeout_s / self.tick_s).ceil() as u64;
+        // Alone: nobody heard for the alone timeout (not merely "never": a robot whose
+        // only neighbour drove out of range must not wait for the overall cap).
+        let alone = elapsed_s >= self.params.alone_timeout_s
+            && self
+                .neighbours
+                .by_id
+                .values()
+                .all(|n| n.heard_tick + alone_ticks < tick);
+        // The leader must also have been stable for a while: the lowest id spreads one hop
+        // per round, and a robot it has not reached yet would settle on a local leader.
+        let agreed = self.agree_count >= self.params.agree_rounds
+            && (adopted_from.is_some() || self.leader_rounds >= self.params.leader_rounds);
+        let timed_out = elapsed_s >= self.params.consensus_timeout_s;
+        if timed_out && !agreed && !alone && adopted_from.is_none() && tick.is_multiple_of(round) {
+            // The cap hit before agreement: take the leader's grid as relayed to us rather
+            // than the own unfinished average. Every robot of a connected team times out at
+            // the same tick, so without this each would freeze a different grid.
+            self.grid = self.leadership.reference;
+        }
+        if on_vertex && (agreed || alone || timed_out) {
             self.phase = Phase::Search;
             self.consensus_done_tick = Some(tick);
             if let Some(id) = adopted_from.or_else(|| self.lowest_settled()) {
@@ -587,6 +646,12 @@ impl Search {
     fn beacon(&self, obs: &Observation) -> Message {
         let here = Self::position(obs);
         let (near, name) = grid_near(&self.grid, here);
+        // A settled robot's frozen grid is what everyone converges to anyway.
+        let reference = if self.phase == Phase::Consensus {
+            grid_near(&self.leadership.reference, here).0
+        } else {
+            near
+        };
         Message::Beacon(Beacon {
             tick: obs.tick,
             anchor: self.anchor,
@@ -602,6 +667,11 @@ impl Search {
             origin_y_m: near.origin.y as f32,
             angle_rad: near.angle_rad as f32,
             origin_name: name,
+            leader: self.leadership.leader,
+            leader_hops: self.leadership.hops,
+            ref_origin_x_m: reference.origin.x as f32,
+            ref_origin_y_m: reference.origin.y as f32,
+            ref_angle_rad: reference.angle_rad as f32,
             bearings: obs
                 .neighbours
                 .iter()

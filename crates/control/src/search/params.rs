@@ -50,6 +50,12 @@ pub struct Params {
     pub agree_tol_rad: f64,
     /// Consecutive agreeing rounds before a robot ends stage 1.
     pub agree_rounds: u32,
+    /// Rounds the stage-1 leader must have been unchanged before a robot ends stage 1
+    /// (the lowest id spreads one hop per round: this covers teams this many hops wide).
+    pub leader_rounds: u32,
+    /// Agreement with the leader's grid as relayed hop by hop, in grid sides and radians.
+    pub leader_tol_sides: f64,
+    pub leader_tol_rad: f64,
     /// A robot that heard nobody for this long proceeds alone.
     pub alone_timeout_s: f64,
     /// Stage 1 never lasts longer than this (a robot in a flickering team proceeds).
@@ -116,6 +122,9 @@ impl Params {
             agree_tol_m: 0.05,
             agree_tol_rad: 1.5f64.to_radians(),
             agree_rounds: 6,
+            leader_rounds: 10,
+            leader_tol_sides: 0.05,
+            leader_tol_rad: 2.5f64.to_radians(),
             alone_timeout_s: 8.0,
             consensus_timeout_s: 120.0,
             frame_filter_min_weight: 0.02,

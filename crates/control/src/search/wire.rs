@@ -4,7 +4,9 @@
 //!
 //! ```text
 //! Beacon  0x31  tick, anchor, flags:u8, pose x,y,heading:f32, grid origin x,y:f32,
-//!               grid angle:f32, origin name i,j (zigzag), n, n × (id, bearing:i16 1e-4 rad)
+//!               grid angle:f32, origin name i,j (zigzag), leader, leader hops:u8,
+//!               reference origin x,y:f32, reference angle:f32,
+//!               n, n × (id, bearing:i16 1e-4 rad)
 //! Map     0x32  anchor, map entries (lattice codec, version byte first)
 //! Digest  0x33  anchor, digest:u64 LE, vertex count
 //! Intent  0x34  anchor, target i,j (zigzag), cost in decimetres
@@ -45,6 +47,15 @@ pub struct Beacon {
     pub angle_rad: f32,
     /// The sender's name of that origin vertex.
     pub origin_name: VertexIndex,
+    /// Stage 1: the lowest robot id the sender knows of in its part of the team, and how
+    /// many hops away it is (the leader's reference spreads hop by hop).
+    pub leader: RobotId,
+    pub leader_hops: u8,
+    /// Stage 1: the sender's copy of the leader's grid (the reference that picks the
+    /// lattice representatives of rule (1)), origin moved near the sender.
+    pub ref_origin_x_m: f32,
+    pub ref_origin_y_m: f32,
+    pub ref_angle_rad: f32,
     /// (neighbour id, bearing at which the sender sees it).
     pub bearings: Vec<(RobotId, f32)>,
 }
@@ -125,6 +136,11 @@ impl Message {
                     out.extend_from_slice(&v.to_le_bytes());
                 }
                 put_index(&mut out, b.origin_name);
+                put_u64(&mut out, u64::from(b.leader));
+                out.push(b.leader_hops);
+                for v in [b.ref_origin_x_m, b.ref_origin_y_m, b.ref_angle_rad] {
+                    out.extend_from_slice(&v.to_le_bytes());
+                }
                 put_u64(&mut out, b.bearings.len() as u64);
                 for (id, bearing) in &b.bearings {
                     put_u64(&mut out, u64::from(*id));
@@ -185,6 +201,12 @@ impl Message {
                     *v = take_f32(bytes, &mut pos)?;
                 }
                 let origin_name = take_index(bytes, &mut pos)?;
+                let leader = take_u32(bytes, &mut pos)?;
+                let leader_hops = take_byte(bytes, &mut pos)?;
+                let mut r = [0f32; 3];
+                for v in &mut r {
+                    *v = take_f32(bytes, &mut pos)?;
+                }
                 let n = take_u64(bytes, &mut pos).ok()?;
                 // Each bearing takes at least 3 bytes: bound the allocation by the input.
                 let n = usize::try_from(n)
@@ -209,6 +231,11 @@ impl Message {
                     origin_y_m: f[4],
                     angle_rad: f[5],
                     origin_name,
+                    leader,
+                    leader_hops,
+                    ref_origin_x_m: r[0],
+                    ref_origin_y_m: r[1],
+                    ref_angle_rad: r[2],
                     bearings,
                 })
             }
@@ -274,6 +301,11 @@ mod tests {
                 origin_y_m: -2.0,
                 angle_rad: 0.25,
                 origin_name: VertexIndex::new(-4, 7),
+                leader: 1,
+                leader_hops: 2,
+                ref_origin_x_m: 0.5,
+                ref_origin_y_m: -1.5,
+                ref_angle_rad: 0.3,
                 bearings: vec![(1, 0.5), (9, -3.0)],
             }),
             Message::Map {
