@@ -143,6 +143,9 @@ pub struct SweepArgs {
     /// Mission: explore, targets or patrol (replaces `mission`).
     #[arg(long, value_name = "MISSION", value_parser = parse_mission)]
     pub mission: Option<Mission>,
+    /// Bernoulli radio loss probability, 0 to 1 (replaces the world's `radio.loss`).
+    #[arg(long, value_name = "P", value_parser = parse_probability, allow_negative_numbers = true)]
+    pub loss: Option<f64>,
     /// Runs carried out at once.
     #[arg(long, value_name = "N", default_value_t = 2)]
     pub jobs: usize,

@@ -12,6 +12,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use trisearch_control::{Algorithm, algorithm};
 use trisearch_sim::scheduler::{RunOptions, RunOutcome, RunReport, run};
+use trisearch_world::spec::LossSpec;
 use trisearch_world::{Overrides, World};
 
 use crate::args::{SweepArgs, SweepFormat};
@@ -152,7 +153,11 @@ fn load(args: &SweepArgs, robots: u32, seed: u64) -> Result<World, trisearch_wor
         time_limit_s: args.time_limit_s,
         mission: args.mission,
     };
-    trisearch_world::load_with(&args.world, &overrides)
+    let mut world = trisearch_world::load_with(&args.world, &overrides)?;
+    if let Some(probability) = args.loss {
+        world.radio.loss = Some(LossSpec::Bernoulli { probability });
+    }
+    Ok(world)
 }
 
 /// Mean and sample standard deviation.

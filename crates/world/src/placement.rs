@@ -1,6 +1,11 @@
 //! Random start poses for `{"robots": {"count": n}}`: uniform in the free space, with
 //! clearance from walls and between robots, deterministic from the world seed through a
 //! portable PCG stream (never `StdRng`, whose algorithm may change between releases).
+//!
+//! The team starts connected: every robot after the first is drawn until it lies within
+//! `comm_range_m` of one already placed, so the radio graph of the start poses is connected.
+//! The paper assumes a connected team (Assumption 2.2); a random team that starts split
+//! would make stage 1 end on several grids by construction. Explicit `poses` may be split.
 
 use std::collections::HashMap;
 
@@ -118,7 +123,11 @@ pub fn place_random(
         let heading = (rng.random::<f64>() * 2.0 - 1.0) * std::f64::consts::PI;
         let p = Point::new(x, y);
         let far_from_walls = world.clearance(p) >= wall_clearance;
-        if far_from_walls && buckets.far_from_all(p, spacing) {
+        let in_range_of_team = poses.is_empty()
+            || poses
+                .iter()
+                .any(|q| (Point::new(q.x_m, q.y_m) - p).norm() <= world.comm_range_m);
+        if far_from_walls && buckets.far_from_all(p, spacing) && in_range_of_team {
             buckets.insert(p);
             poses.push(Pose {
                 x_m: x,

@@ -75,8 +75,9 @@ pub(crate) fn resolve(
                     problems.push(Problem::new(
                         "robots.count",
                         format!(
-                            "cannot place {count} robots of radius {radius_m} m in the free space ({:.1} m²) with {WALL_GAP_M} m from walls and {ROBOT_GAP_M} m between robots: only {} placed after {} random tries (seed {}); use fewer robots or give explicit `poses`",
+                            "cannot place {count} robots of radius {radius_m} m in the free space ({:.1} m²) with {WALL_GAP_M} m from walls, {ROBOT_GAP_M} m between robots and each within comm_range_m ({} m) of another: only {} placed after {} random tries (seed {}); use fewer robots or give explicit `poses`",
                             free_m2,
+                            world.comm_range_m,
                             failure.placed,
                             failure.attempts,
                             world.seed
