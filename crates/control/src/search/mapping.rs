@@ -4,9 +4,11 @@
 //! The robot keeps the rays of its last few seconds (sensor position, direction, range, in
 //! its odometry frame) and the hit points of the whole run in 0.5 m buckets. A candidate
 //! vertex within the detection radius is
-//! - blocked when a hit lies within the margin of the vertex or of the segment from the
-//!   robot's vertex to it (so the robot can drive there straight, and walls too close to
-//!   the vertex exclude it, the paper's margin),
+//! - blocked when a hit lies within the margin of the vertex (the paper's margin), or within
+//!   the edge margin (radius plus a little) of the segment from the robot's vertex to it (so
+//!   the robot can drive there straight; the segment needs less clearance than the vertex,
+//!   as the ground truth's lattice edges do, otherwise vertices past a corner or a door
+//!   jamb are never mapped),
 //! - free when it is not blocked and some ray passed near it and reached at least the
 //!   margin beyond it (evidence that the space there is empty, which also excludes vertices
 //!   outside the area: the boundary stops every ray before them),
@@ -18,7 +20,7 @@
 use std::collections::{BTreeMap, VecDeque};
 
 use nalgebra::{Point2, Vector2};
-use trisearch_lattice::{Grid, VertexIndex};
+use trisearch_lattice::{Grid, TopoMap, VertexIndex, normalize_angle};
 
 use crate::observation::{NeighbourReading, OdometryPose, SonarReading};
 
@@ -143,17 +145,21 @@ impl Mapper {
         best
     }
 
-    /// The verdict on vertex `candidate` seen from a robot standing at `from`.
+    /// The verdict on vertex `candidate` seen from a robot standing at `from`: the vertex
+    /// needs `margin_m` from every hit, the segment to it `edge_margin_m`.
     pub fn verdict(
         &self,
         grid: &Grid,
         from: Point2<f64>,
         candidate: VertexIndex,
         margin_m: f64,
+        edge_margin_m: f64,
         evidence_width_m: f64,
     ) -> Verdict {
         let v = grid.point(candidate);
-        if self.clearance_of_segment(from, v, margin_m) < margin_m {
+        if self.clearance_of_segment(v, v, margin_m) < margin_m
+            || self.clearance_of_segment(from, v, edge_margin_m) < edge_margin_m
+        {
             return Verdict::Blocked;
         }
         let evidenced = self.rays.iter().any(|ray| {
@@ -177,13 +183,86 @@ impl Mapper {
         at: VertexIndex,
         radius_m: f64,
         margin_m: f64,
+        edge_margin_m: f64,
         evidence_width_m: f64,
     ) -> Vec<(VertexIndex, Verdict)> {
         let from = grid.point(at);
         grid.vertices_within(from, radius_m)
             .into_iter()
             .filter(|c| *c != at)
-            .map(|c| (c, self.verdict(grid, from, c, margin_m, evidence_width_m)))
+            .map(|c| {
+                let verdict =
+                    self.verdict(grid, from, c, margin_m, edge_margin_m, evidence_width_m);
+                (c, verdict)
+            })
             .collect()
     }
 }
+
+/// The heading that points one transducer of the ring exactly at `direction_rad` (odometry
+/// frame), choosing the transducer that needs the least rotation from `heading_rad`.
+///
+/// The ring has gaps of up to 40° between transducers (and none straight ahead), so a
+/// vertex two sides away can fall between two beams for good when the robot only looks
+/// from one heading; aiming one beam at it settles it: the beam either passes it (free)
+/// or echoes off what is in the way (blocked).
+pub fn aim_heading(heading_rad: f64, direction_rad: f64, sonar: &[SonarReading]) -> f64 {
+    sonar
+        .iter()
+        .filter(|s| s.bearing_rad.is_finite())
+        .map(|s| {
+            let turn = normalize_angle(direction_rad - s.bearing_rad - heading_rad);
+            (turn.abs(), heading_rad + turn)
+        })
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map_or(direction_rad, |(_, h)| normalize_angle(h))
+}
+
+/// One-step neighbours of visited vertices that the sonar could not settle yet (neither
+/// free nor blocked even with a beam aimed at them, typically because another robot stood
+/// in the beam): they are looked at again before the robot calls its search finished.
+#[derive(Debug, Clone, Default)]
+pub struct Pending {
+    /// Candidate -> (a visited vertex next to it to look from, looks so far).
+    by_vertex: BTreeMap<VertexIndex, (VertexIndex, u32)>,
+}
+
+impl Pending {
+    /// A look from `from` left `candidate` unknown.
+    pub fn unsettled(&mut self, candidate: VertexIndex, from: VertexIndex) {
+        let entry = self.by_vertex.entry(candidate).or_insert((from, 0));
+        entry.0 = from;
+        entry.1 += 1;
+    }
+
+    /// The sonar settled `candidate` (free or blocked).
+    pub fn settled(&mut self, candidate: VertexIndex) {
+        self.by_vertex.remove(&candidate);
+    }
+
+    /// Forgets what the map now contains; returns the candidates still worth a look (fewer
+    /// than `max_looks` looks so far), each with the vertex to look from, in index order.
+    pub fn open(&mut self, map: &TopoMap, max_looks: u32) -> Vec<(VertexIndex, VertexIndex)> {
+        self.by_vertex.retain(|v, _| !map.contains(*v));
+        self.by_vertex
+            .iter()
+            .filter(|(_, (_, looks))| *looks < max_looks)
+            .map(|(v, (from, _))| (*v, *from))
+            .collect()
+    }
+
+    /// After a rename the indices mean other vertices.
+    pub fn clear(&mut self) {
+        self.by_vertex.clear();
+    }
+}
+
+/// Clearance beyond the robot's radius a segment to a candidate needs from every hit (the
+/// vertex itself needs the full free margin): the sonar's noise plus a little.
+pub const EDGE_MARGIN_EXTRA_M: f64 = 0.05;
+
+/// Looks (each with a beam aimed at it) before an unsettled candidate is left alone.
+pub const MAX_LOOKS: u32 = 3;
+
+/// Aimed looks per vertex arrival (one per one-step neighbour at most).
+pub const LOOKS_PER_VERTEX: usize = 6;

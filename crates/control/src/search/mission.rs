@@ -5,18 +5,23 @@ use trisearch_lattice::TopoMap;
 
 use crate::controller::MissionKind;
 
-/// Whether the robot has nothing left to do.
+/// Whether the robot has nothing left to do. `open_work` counts what the robot itself
+/// still means to do although the map has no unvisited vertex: given-up vertices it will
+/// retry and candidates next to visited vertices it will look at again (a robot that
+/// stopped with those would leave reachable vertices out of the map for good).
 pub fn finished(
     mission: MissionKind,
     map: &TopoMap,
+    open_work: usize,
     targets_known: usize,
     targets_total: u32,
 ) -> bool {
+    let explored = !map.has_unvisited() && open_work == 0;
     match mission {
-        MissionKind::Explore => !map.has_unvisited(),
+        MissionKind::Explore => explored,
         // Rule (5); with no targets to find it is the explore rule.
         MissionKind::Targets if targets_total > 0 => targets_known >= targets_total as usize,
-        MissionKind::Targets => !map.has_unvisited(),
+        MissionKind::Targets => explored,
         MissionKind::Patrol => false,
     }
 }

@@ -43,14 +43,18 @@ const INTENT_TICKS: u64 = 10;
 const IDLE_RETRY_TICKS: u64 = 5;
 /// Longest in-place sweep, ticks.
 const SCAN_MAX_TICKS: u64 = 40;
+/// A target is left at once when a hit is this much closer than the margin to it.
+const BLOCKED_SLACK_M: f64 = 0.03;
 
 #[derive(Debug, Clone)]
 enum Mode {
-    /// Stage 2 at a vertex: sweeping the sonar to fill gaps.
+    /// Stage 2 at a vertex: sweeping the sonar to fill gaps, or aiming a transducer at a
+    /// neighbour vertex the sonar has not settled (`aimed`: those looked at so far).
     Scan {
         at: VertexIndex,
         goal_heading_rad: f64,
         started_tick: u64,
+        aimed: Vec<VertexIndex>,
     },
     /// Stage 2 travelling to a target.
     Travel {
@@ -58,9 +62,21 @@ enum Mode {
         next: usize,
         started_tick: u64,
         budget_ticks: u64,
+        purpose: Purpose,
     },
     /// Nothing to do for now.
     Idle { since_tick: u64 },
+}
+
+/// Why a robot travels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Purpose {
+    /// Rule (4): stand on an unvisited vertex (or a due one, patrol).
+    Visit,
+    /// Retry a vertex that ET gave up, when nothing else is left.
+    Retry,
+    /// Go to a visited vertex to look at this unsettled neighbour again.
+    Look(VertexIndex),
 }
 
 /// The search controller of one robot.
@@ -95,6 +111,12 @@ pub struct Search {
     targets: BTreeSet<u32>,
     targets_sent: usize,
     mode: Mode,
+    /// Neighbours of visited vertices the sonar has not settled yet.
+    pending: mapping::Pending,
+    /// This robot's own ET give-ups per vertex (bounds the retries).
+    give_ups: std::collections::BTreeMap<VertexIndex, u32>,
+    /// Work left besides unvisited vertices (retries, looks), as of the last plan.
+    open_work: usize,
     /// The latest odometry position.
     here: Point2<f64>,
 }
@@ -149,6 +171,9 @@ impl Search {
             targets: BTreeSet::new(),
             targets_sent: 0,
             mode: Mode::Idle { since_tick: 0 },
+            pending: mapping::Pending::default(),
+            give_ups: std::collections::BTreeMap::new(),
+            open_work: 0,
             here: Point2::origin(),
         }
     }
@@ -262,6 +287,8 @@ impl Search {
         self.sharer.reset();
         self.claims.by_robot.clear();
         self.my_claim = None;
+        self.pending.clear();
+        self.give_ups.clear();
         // Names changed: plan afresh from the vertex the robot is nearest to.
         self.mode = match adoption {
             naming::Adoption::Renamed(_) => Mode::Idle { since_tick: tick },
@@ -285,6 +312,7 @@ impl Search {
             next: 0,
             started_tick: tick,
             budget_ticks: self.budget_ticks(self.side_m),
+            purpose: Purpose::Visit,
         }
     }
 
@@ -425,50 +453,126 @@ impl Search {
     fn arrive(&mut self, at: VertexIndex, obs: &Observation) {
         self.map.mark_visited(at, obs.tick);
         self.my_claim = None;
-        let unknown_near = self.survey(at);
-        // The paper maps at every vertex with a sweep; trisearch sweeps only when some
-        // neighbour vertex is still unknown to the sonar.
-        if !self.is_trisearch() || unknown_near {
+        if self.is_trisearch() {
+            // trisearch sweeps only where needed: a beam aimed at each neighbour the
+            // first look left unsettled.
+            self.look_or_choose(at, Vec::new(), obs);
+        } else {
+            // The paper maps at every vertex with a sweep.
+            self.survey(at);
             self.mode = Mode::Scan {
                 at,
                 goal_heading_rad: obs.odometry.heading_rad + self.params.scan_sweep_rad,
                 started_tick: obs.tick,
+                aimed: Vec::new(),
             };
-        } else {
-            self.choose_next(obs);
         }
     }
 
-    /// Adds the free candidates around `at`; returns whether a one-step neighbour that is
-    /// not in the map is still unknown.
-    fn survey(&mut self, at: VertexIndex) -> bool {
+    /// Map making at `at`, then aim a transducer at the next one-step neighbour the sonar
+    /// has not settled (least rotation first), or, when all are settled or looked at,
+    /// remember the unsettled ones for a later look and choose the next target.
+    fn look_or_choose(&mut self, at: VertexIndex, mut aimed: Vec<VertexIndex>, obs: &Observation) {
+        let unsettled = self.survey(at);
+        let here = Self::position(obs);
+        let heading = obs.odometry.heading_rad;
+        let next = unsettled
+            .iter()
+            .filter(|v| !aimed.contains(v))
+            .map(|v| {
+                let d = self.grid.point(*v) - here;
+                let goal = mapping::aim_heading(heading, d.y.atan2(d.x), &obs.sonar);
+                let turn = trisearch_lattice::normalize_angle(goal - heading).abs();
+                (turn, *v, goal)
+            })
+            .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        match next {
+            Some((_, v, goal)) if aimed.len() < mapping::LOOKS_PER_VERTEX => {
+                aimed.push(v);
+                self.mode = Mode::Scan {
+                    at,
+                    goal_heading_rad: goal,
+                    started_tick: obs.tick,
+                    aimed,
+                };
+            }
+            _ => {
+                for v in unsettled {
+                    self.pending.unsettled(v, at);
+                }
+                self.choose_next(obs);
+            }
+        }
+    }
+
+    /// Adds the free candidates around `at`; returns the one-step neighbours that are not
+    /// in the map and that the sonar left unknown (neither free nor blocked).
+    fn survey(&mut self, at: VertexIndex) -> Vec<VertexIndex> {
         let radius_m = self.params.detect_radius_sides * self.side_m;
         let verdicts = self.mapper.survey(
             &self.grid,
             at,
             radius_m,
             self.margin_m,
+            self.limits.radius_m + mapping::EDGE_MARGIN_EXTRA_M,
             self.params.evidence_width_m,
         );
-        let mut unknown_near = false;
+        let mut unsettled = Vec::new();
         for (v, verdict) in verdicts {
             match verdict {
                 Verdict::Free => {
                     self.map.insert_detected(v);
+                    self.pending.settled(v);
                 }
                 Verdict::Unknown if v.is_neighbour(at) && !self.map.contains(v) => {
-                    unknown_near = true;
+                    unsettled.push(v);
                 }
+                Verdict::Blocked if v.is_neighbour(at) => self.pending.settled(v),
                 _ => {}
             }
         }
-        unknown_near
+        unsettled
     }
 
     fn goal_rule(&self, tick: u64) -> GoalRule {
         GoalRule {
             patrol_period_ticks: self.patrol_ticks,
             now_tick: tick,
+            given_up: false,
+        }
+    }
+
+    /// Whether the own sonar hits put a wall within the margin of vertex `v` (less a
+    /// little for the noise).
+    fn known_blocked(&self, v: VertexIndex) -> bool {
+        let p = self.grid.point(v);
+        let need_m = self.margin_m - BLOCKED_SLACK_M;
+        self.mapper.clearance_of_segment(p, p, need_m) < need_m
+    }
+
+    /// The lattice path from `at` to `to` over the map (trisearch) or the straight line
+    /// (paper), as a plan.
+    fn plan_to(&self, here: Point2<f64>, at: VertexIndex, to: VertexIndex) -> Plan {
+        let straight = Plan {
+            target: to,
+            path: vec![to],
+            length_m: self.grid.distance_to_vertex_m(here, to),
+        };
+        if !self.is_trisearch() {
+            return straight;
+        }
+        match trisearch_lattice::shortest_path(&self.map, at, to, |_| true) {
+            Some(path) => {
+                let length_m = self.side_m * path.len().saturating_sub(1) as f64
+                    + (self.grid.point(at) - here).norm();
+                let path: Vec<VertexIndex> = path.into_iter().skip_while(|v| *v == at).collect();
+                Plan {
+                    target: to,
+                    path: if path.is_empty() { vec![to] } else { path },
+                    length_m,
+                }
+            }
+            None => straight,
         }
     }
 
@@ -478,6 +582,7 @@ impl Search {
         let at = self.grid.nearest_vertex(here);
         let coordinate = self.is_trisearch();
         let claims = &self.claims;
+        let mut purpose = Purpose::Visit;
         let mut plan = planner::choose(
             self.params.variant,
             &self.grid,
@@ -489,30 +594,63 @@ impl Search {
         );
         if plan.is_none() && self.mission == MissionKind::Patrol {
             plan = planner::stalest(&self.map, |v| v == at || (coordinate && claims.claimed(v)))
-                .map(|target| Plan {
-                    target,
-                    path: vec![target],
-                    length_m: self.grid.distance_to_vertex_m(here, target),
-                });
-            if let Some(p) = plan.as_mut().filter(|_| coordinate)
-                && let Some(path) =
-                    trisearch_lattice::shortest_path(&self.map, at, p.target, |_| true)
-            {
-                p.length_m = self.side_m * path.len().saturating_sub(1) as f64;
-                p.path = path.into_iter().skip_while(|v| *v == at).collect();
-                if p.path.is_empty() {
-                    p.path = vec![p.target];
+                .map(|target| self.plan_to(here, at, target));
+        }
+        self.open_work = 0;
+        if plan.is_none() && self.mission != MissionKind::Patrol {
+            // Nothing unvisited is left: retry what ET gave up (a bounded number of times
+            // per robot), then look again at neighbours the sonar has not settled, before
+            // calling the search finished.
+            let give_ups = &self.give_ups;
+            let retry = |v: VertexIndex| {
+                give_ups.get(&v).copied().unwrap_or(0) >= planner::GIVE_UP_ATTEMPTS
+                    || (coordinate && claims.claimed(v))
+                    || self.known_blocked(v)
+            };
+            let rule = GoalRule {
+                given_up: true,
+                ..self.goal_rule(tick)
+            };
+            plan = planner::choose(
+                self.params.variant,
+                &self.grid,
+                &self.map,
+                here,
+                at,
+                rule,
+                retry,
+            );
+            if plan.is_some() {
+                purpose = Purpose::Retry;
+            } else {
+                let open = self.pending.open(&self.map, mapping::MAX_LOOKS);
+                // Looking again from where the robot stands first needs time to pass
+                // (whatever was in the beam may have moved): farther ones first then.
+                let look = open
+                    .iter()
+                    .map(|(v, from)| {
+                        let d = self.grid.distance_to_vertex_m(here, *from);
+                        (*from == at, d, *v, *from)
+                    })
+                    .min_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2)));
+                if let Some((_, _, v, from)) = look {
+                    plan = Some(self.plan_to(here, at, from));
+                    purpose = Purpose::Look(v);
                 }
+                self.open_work = open.len();
             }
         }
         self.mode = match plan {
             Some(plan) => {
-                self.my_claim = Some((plan.target, planner::cost_dm(plan.length_m)));
+                // A look heads for a visited vertex: nothing to claim.
+                self.my_claim = (!matches!(purpose, Purpose::Look(_)))
+                    .then(|| (plan.target, planner::cost_dm(plan.length_m)));
                 Mode::Travel {
                     budget_ticks: self.budget_ticks(plan.length_m),
                     plan,
                     next: 0,
                     started_tick: tick,
+                    purpose,
                 }
             }
             None => {
@@ -531,12 +669,16 @@ impl Search {
                 at,
                 goal_heading_rad,
                 started_tick,
+                aimed,
             } => {
                 let err =
                     trisearch_lattice::normalize_angle(goal_heading_rad - obs.odometry.heading_rad);
-                if err.abs() < 0.05 || tick >= started_tick + SCAN_MAX_TICKS {
-                    self.survey(at);
-                    self.choose_next(obs);
+                // This tick's sonar was recorded at the heading reached: survey with it. An
+                // aimed beam may be off by a few degrees (the evidence width is ±0.3 m at
+                // one side's distance), a sweep's end is less critical still.
+                let tolerance_rad = if aimed.is_empty() { 0.05 } else { 0.08 };
+                if err.abs() < tolerance_rad || tick >= started_tick + SCAN_MAX_TICKS {
+                    self.look_or_choose(at, aimed, obs);
                     return Command::STOP;
                 }
                 motion::turn_to(&obs.odometry, goal_heading_rad, &self.limits)
@@ -548,23 +690,40 @@ impl Search {
                         self.mode = Mode::Idle { since_tick: tick };
                     }
                 }
-                Command::STOP
+                if matches!(self.mode, Mode::Idle { .. }) {
+                    motion::make_way(
+                        &obs.odometry,
+                        &obs.sonar,
+                        &obs.neighbours,
+                        motion::YIELD_RANGE_M,
+                        &self.params,
+                        &self.limits,
+                    )
+                    .unwrap_or(Command::STOP)
+                } else {
+                    Command::STOP
+                }
             }
             Mode::Travel {
                 plan,
                 mut next,
                 started_tick,
                 budget_ticks,
+                purpose,
             } => {
                 let target = plan.target;
                 let rule = self.goal_rule(tick);
                 // Patrol may head for a vertex that is not due (the stalest one); it stays
                 // wanted until someone visits it after the trip began.
-                let still_wanted = self.map.get(target).is_none_or(|r| {
-                    rule.accepts(r)
-                        || (self.mission == MissionKind::Patrol
-                            && r.last_visit_tick.is_none_or(|t| t < started_tick))
-                });
+                let still_wanted = match purpose {
+                    Purpose::Visit => self.map.get(target).is_none_or(|r| {
+                        rule.accepts(r)
+                            || (self.mission == MissionKind::Patrol
+                                && r.last_visit_tick.is_none_or(|t| t < started_tick))
+                    }),
+                    Purpose::Retry => self.map.state(target) != Some(VertexState::Visited),
+                    Purpose::Look(v) => !self.map.contains(v),
+                };
                 let beaten = self.is_trisearch()
                     && self
                         .my_claim
@@ -573,9 +732,28 @@ impl Search {
                     self.choose_next(obs);
                     return Command::STOP;
                 }
-                if tick > started_tick + budget_ticks {
-                    // ET (Sect. 4.1): the trip took too long; leave the vertex and say so.
+                // The sonar near the target shows a wall within the margin of it (the hits
+                // seen when it was detected were too sparse): it cannot be stood on, so
+                // leave it now instead of pushing against the wall until ET.
+                let walled = !matches!(purpose, Purpose::Look(_))
+                    && (self.grid.point(target) - here).norm() < 2.0 * self.margin_m + 1.0
+                    && self.known_blocked(target);
+                if walled {
                     self.map.give_up(target, tick);
+                    self.give_ups.insert(target, planner::GIVE_UP_ATTEMPTS);
+                    self.choose_next(obs);
+                    return Command::STOP;
+                }
+                if tick > started_tick + budget_ticks {
+                    if let Purpose::Look(v) = purpose {
+                        // The look place was not reached: that counts as a look.
+                        self.pending.unsettled(v, target);
+                    } else {
+                        // ET (Sect. 4.1): the trip took too long; leave the vertex and say
+                        // so.
+                        self.map.give_up(target, tick);
+                        *self.give_ups.entry(target).or_insert(0) += 1;
+                    }
                     self.choose_next(obs);
                     return Command::STOP;
                 }
@@ -721,6 +899,7 @@ impl Controller for Search {
                         && mission::finished(
                             self.mission,
                             &self.map,
+                            self.open_work,
                             self.targets.len(),
                             self.targets_total,
                         );

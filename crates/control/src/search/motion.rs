@@ -99,3 +99,39 @@ pub fn drive(
         angular_rad_s: (2.5 * err).clamp(-limits.max_turn_rad_s, limits.max_turn_rad_s),
     }
 }
+
+/// An idle or finished robot makes way: when another robot comes closer than
+/// `yield_range_m` (centre to centre) it backs off, away from all of them and from close
+/// echoes, at a slow speed; `None` when nobody is that close. Without it a robot that ran
+/// out of work mid-edge, or stands on the one vertex in front of a door, parks in the way
+/// for good and the others oscillate in front of it until ET gives their targets up.
+pub fn make_way(
+    pose: &OdometryPose,
+    sonar: &[SonarReading],
+    neighbours: &[NeighbourReading],
+    yield_range_m: f64,
+    params: &Params,
+    limits: &Limits,
+) -> Option<Command> {
+    let mut away = Vector2::zeros();
+    for n in neighbours {
+        if !(n.range_m.is_finite() && n.bearing_rad.is_finite()) || n.range_m >= yield_range_m {
+            continue;
+        }
+        let a = pose.heading_rad + n.bearing_rad;
+        let closeness = (yield_range_m - n.range_m) / yield_range_m;
+        away -= Vector2::new(a.cos(), a.sin()) * closeness;
+    }
+    if away.norm() < 1e-6 {
+        return None;
+    }
+    let here = Point2::new(pose.x_m, pose.y_m);
+    let goal = here + away.normalize() * 0.5;
+    let mut slow = params.clone();
+    slow.cruise_fraction = 0.5 * params.cruise_fraction;
+    // Sideways or backwards is fine: turning in place first keeps the command simple.
+    Some(drive(pose, goal, false, sonar, &[], &slow, limits))
+}
+
+/// An idle robot makes way for robots closer than this, centre to centre.
+pub const YIELD_RANGE_M: f64 = 0.9;

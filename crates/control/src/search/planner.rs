@@ -65,10 +65,17 @@ pub struct GoalRule {
     /// Patrol: visited vertices become targets again after this many ticks (0: never).
     pub patrol_period_ticks: u64,
     pub now_tick: u64,
+    /// The retry pass: given-up vertices are the targets (when nothing else is left; an
+    /// ET give-up is often a robot in the way rather than an unreachable vertex, and the
+    /// ground truth wants every reachable vertex stood on).
+    pub given_up: bool,
 }
 
 impl GoalRule {
     pub fn accepts(&self, r: &VertexRecord) -> bool {
+        if self.given_up {
+            return r.state() == VertexState::GivenUp;
+        }
         r.state() == VertexState::Detected
             || (self.patrol_period_ticks > 0 && r.is_due(self.now_tick, self.patrol_period_ticks))
     }
@@ -100,8 +107,12 @@ pub fn choose(
     match variant {
         Variant::Paper => straight(),
         Variant::Trisearch => {
-            // Given-up vertices may be unreachable: never route through them.
-            let passable = |v: VertexIndex| map.state(v) != Some(VertexState::GivenUp);
+            // Given-up vertices may be unreachable: never route through them (a retried
+            // one is passable as a goal).
+            let passable = |v: VertexIndex| {
+                map.get(v)
+                    .is_none_or(|r| r.state() != VertexState::GivenUp || goal(v, r))
+            };
             match nearest_by_path(grid, map, at, passable, goal) {
                 Some(route) => {
                     let path: Vec<VertexIndex> =
@@ -131,3 +142,7 @@ pub fn stalest(map: &TopoMap, excluded: impl Fn(VertexIndex) -> bool) -> Option<
         .min_by_key(|(v, r)| (r.last_visit_tick, *v))
         .map(|(v, _)| v)
 }
+
+/// ET give-ups of one vertex by one robot after which that robot leaves it for good (the
+/// first give-up, then one retry once nothing else is left).
+pub const GIVE_UP_ATTEMPTS: u32 = 2;
