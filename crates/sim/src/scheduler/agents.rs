@@ -1,16 +1,19 @@
 //! Robot threads: every robot's controller lives on its own OS thread for the whole run.
 //!
 //! Each tick the scheduler sends every live robot its (Observation, inbox) over that robot's
-//! channel and waits until every one has replied (Command, outbox) on a shared reply
-//! channel; replies are put back in robot-id order, so nothing downstream depends on which
-//! thread answered first. A controller that panics is contained: its thread reports the
+//! channel and waits until every one has replied (Command, outbox). Each robot writes its
+//! reply into its own slot and counts down a shared latch; only the last one wakes the
+//! scheduler, so a tick costs one wake-up per robot thread plus one for the scheduler
+//! instead of two per robot. Replies are read back in robot-id order, so nothing downstream
+//! depends on which thread answered first. A controller that panics is contained: its thread reports the
 //! panic message and ends, and the robot is marked failed; the others go on.
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::{Arc, Condvar, Mutex};
 use std::thread::JoinHandle;
 use std::time::Duration;
 
-use crossbeam_channel::{Receiver, Sender, bounded, unbounded};
+use crossbeam_channel::{Receiver, Sender, bounded};
 use trisearch_control::{
     Controller, ControllerContext, ControllerFactory, Observation, Received, Reply, RobotId,
     Telemetry,
@@ -45,7 +48,43 @@ enum Response {
 
 struct Worker {
     requests: Sender<Request>,
+    /// Where the robot thread leaves its reply for the tick.
+    slot: Arc<Mutex<Option<Response>>>,
     handle: Option<JoinHandle<()>>,
+}
+
+/// Counts the replies still missing this tick; the thread that brings it to zero wakes the
+/// scheduler.
+#[derive(Default)]
+struct Latch {
+    missing: Mutex<usize>,
+    done: Condvar,
+}
+
+impl Latch {
+    fn arm(&self, count: usize) {
+        if let Ok(mut missing) = self.missing.lock() {
+            *missing = count;
+        }
+    }
+
+    fn count_down(&self) {
+        if let Ok(mut missing) = self.missing.lock() {
+            *missing = missing.saturating_sub(1);
+            if *missing == 0 {
+                self.done.notify_one();
+            }
+        }
+    }
+
+    fn wait(&self) -> Result<(), SimError> {
+        let poisoned = |_| SimError::Thread("the reply latch was poisoned".into());
+        let mut missing = self.missing.lock().map_err(poisoned)?;
+        while *missing > 0 {
+            missing = self.done.wait(missing).map_err(poisoned)?;
+        }
+        Ok(())
+    }
 }
 
 /// What happened to one robot in one tick.
@@ -61,7 +100,7 @@ pub enum Outcome {
 /// The robot threads of one run.
 pub struct AgentPool {
     workers: Vec<Worker>,
-    responses: Receiver<(RobotId, Response)>,
+    latch: Arc<Latch>,
     running: Vec<bool>,
 }
 
@@ -82,24 +121,29 @@ impl AgentPool {
         contexts: Vec<ControllerContext>,
         options: AgentOptions,
     ) -> Result<AgentPool, SimError> {
-        let (response_tx, responses) = unbounded();
+        let latch = Arc::new(Latch::default());
         let mut pool = AgentPool {
             workers: Vec::with_capacity(contexts.len()),
-            responses,
+            latch: Arc::clone(&latch),
             running: vec![true; contexts.len()],
         };
         for context in contexts {
             let (requests, request_rx) = bounded(1);
-            let response_tx = response_tx.clone();
+            let slot = Arc::new(Mutex::new(None));
+            let reply = ReplyPath {
+                slot: Arc::clone(&slot),
+                latch: Arc::clone(&latch),
+            };
             let id = context.id;
             let handle = std::thread::Builder::new()
                 .name(format!("robot-{id}"))
                 .stack_size(ROBOT_STACK_BYTES)
-                .spawn(move || robot_thread(factory, context, request_rx, response_tx, options))
+                .spawn(move || robot_thread(factory, context, request_rx, reply, options))
                 .map_err(|e| SimError::Thread(format!("cannot start robot {id}'s thread: {e}")))?;
             // On error the pool built so far is dropped, which stops and joins its threads.
             pool.workers.push(Worker {
                 requests,
+                slot,
                 handle: Some(handle),
             });
         }
@@ -136,7 +180,14 @@ impl AgentPool {
         work: Vec<Option<(Observation, Vec<Received>)>>,
     ) -> Result<Vec<Outcome>, SimError> {
         let mut outcomes = vec![Outcome::Skipped; self.workers.len()];
-        let mut waiting = 0usize;
+        let stepped: Vec<usize> = work
+            .iter()
+            .enumerate()
+            .filter(|(id, item)| item.is_some() && self.running.get(*id).copied().unwrap_or(false))
+            .map(|(id, _)| id)
+            .collect();
+        // Armed before the first request goes out, so no early reply can be missed.
+        self.latch.arm(stepped.len());
         for (id, item) in work.into_iter().enumerate() {
             let Some((observation, inbox)) = item else {
                 continue;
@@ -148,20 +199,23 @@ impl AgentPool {
             if self.workers[id].requests.send(request).is_err() {
                 return Err(SimError::Thread(format!("robot {id}'s thread is gone")));
             }
-            waiting += 1;
         }
-        for _ in 0..waiting {
-            let (id, response) = self
-                .responses
-                .recv()
-                .map_err(|_| SimError::Thread("every robot thread is gone".into()))?;
-            let index = id as usize;
-            outcomes[index] = match response {
-                Response::Stepped(reply, telemetry) => Outcome::Stepped(reply, telemetry),
-                Response::Panicked(message) => {
-                    self.running[index] = false;
+        if !stepped.is_empty() {
+            self.latch.wait()?;
+        }
+        for id in stepped {
+            let response = self.workers[id]
+                .slot
+                .lock()
+                .map_err(|_| SimError::Thread(format!("robot {id}'s reply slot was poisoned")))?
+                .take();
+            outcomes[id] = match response {
+                Some(Response::Stepped(reply, telemetry)) => Outcome::Stepped(reply, telemetry),
+                Some(Response::Panicked(message)) => {
+                    self.running[id] = false;
                     Outcome::Panicked(message)
                 }
+                None => return Err(SimError::Thread(format!("robot {id} did not reply"))),
             };
         }
         Ok(outcomes)
@@ -182,11 +236,26 @@ impl Drop for AgentPool {
     }
 }
 
+/// A robot thread's way back: its reply slot and the shared latch.
+struct ReplyPath {
+    slot: Arc<Mutex<Option<Response>>>,
+    latch: Arc<Latch>,
+}
+
+impl ReplyPath {
+    fn send(&self, response: Response) {
+        if let Ok(mut slot) = self.slot.lock() {
+            *slot = Some(response);
+        }
+        self.latch.count_down();
+    }
+}
+
 fn robot_thread(
     factory: ControllerFactory,
     context: ControllerContext,
     requests: Receiver<Request>,
-    responses: Sender<(RobotId, Response)>,
+    reply_path: ReplyPath,
     options: AgentOptions,
 ) {
     let id = context.id;
@@ -210,16 +279,9 @@ fn robot_thread(
             (reply, controller.telemetry())
         }));
         match result {
-            Ok((reply, telemetry)) => {
-                if responses
-                    .send((id, Response::Stepped(reply, telemetry)))
-                    .is_err()
-                {
-                    return;
-                }
-            }
+            Ok((reply, telemetry)) => reply_path.send(Response::Stepped(reply, telemetry)),
             Err(payload) => {
-                let _ = responses.send((id, Response::Panicked(panic_message(&*payload))));
+                reply_path.send(Response::Panicked(panic_message(&*payload)));
                 return;
             }
         }
