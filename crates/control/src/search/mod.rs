@@ -33,6 +33,9 @@ use wire::{Beacon, FLAG_SETTLED, Message};
 
 /// Ticks between beacons in stage 1 (each one a frame sample for every neighbour).
 const STAGE1_BEACON_TICKS: u64 = 2;
+/// Stage 1: how long a robot ready to end stage 1 tries to reach a vertex before it tries
+/// the next one around it (its nearest may lie in a wall corner).
+const STAGE1_VERTEX_PATIENCE_S: f64 = 15.0;
 /// Frame samples a neighbour needs before its values are used.
 const MIN_FRAME_SAMPLES: u32 = 3;
 /// Frame samples a settled neighbour needs before its naming is adopted.
@@ -101,6 +104,11 @@ pub struct Search {
     /// Rounds since the leader last changed.
     leader_rounds: u32,
     agree_count: u32,
+    /// Stage 1: since when the robot could end stage 1 but for standing on a vertex, and
+    /// which of the vertices around it (0 = nearest) it is driving to. A robot that starts
+    /// in a corner may have an unreachable nearest vertex; it then tries the next one.
+    ready_since_tick: Option<u64>,
+    stage1_goal_rank: usize,
     history: History,
     neighbours: Neighbours,
     mapper: Mapper,
@@ -161,6 +169,8 @@ impl Search {
             },
             leader_rounds: 0,
             agree_count: 0,
+            ready_since_tick: None,
+            stage1_goal_rank: 0,
             history: History::default(),
             neighbours: Neighbours::default(),
             mapper: Mapper::default(),
@@ -390,8 +400,9 @@ impl Search {
                 };
             }
         }
-        // Rule (2): drive to the nearest vertex of the current grid.
-        let goal = self.grid.nearest_point(here);
+        // Rule (2): drive to the nearest vertex of the current grid (or, when that one has
+        // proved unreachable, the next nearest).
+        let goal = self.stage1_goal(here);
         let on_vertex = (goal - here).norm() <= self.arrival_m;
         let elapsed_s = tick as f64 * self.tick_s;
         let alone_ticks = (self.params.alone_timeout_s / self.tick_s).ceil() as u64;
@@ -414,7 +425,16 @@ impl Search {
             // the same tick, so without this each would freeze a different grid.
             self.grid = self.leadership.reference;
         }
-        if on_vertex && (agreed || alone || timed_out) {
+        let ready = agreed || alone || timed_out;
+        if ready && !on_vertex {
+            let since = *self.ready_since_tick.get_or_insert(tick);
+            let patience_ticks = (STAGE1_VERTEX_PATIENCE_S / self.tick_s).ceil() as u64;
+            if tick >= since + patience_ticks {
+                self.stage1_goal_rank += 1;
+                self.ready_since_tick = Some(tick);
+            }
+        }
+        if on_vertex && ready {
             self.phase = Phase::Search;
             self.consensus_done_tick = Some(tick);
             if let Some(id) = adopted_from.or_else(|| self.lowest_settled()) {
@@ -436,6 +456,19 @@ impl Search {
             &self.params,
             &self.limits,
         )
+    }
+
+    /// The vertex rule (2) drives to: the nearest one, or after each
+    /// [`STAGE1_VERTEX_PATIENCE_S`] of failing to reach it, the next one around the robot.
+    fn stage1_goal(&self, here: Point2<f64>) -> Point2<f64> {
+        if self.stage1_goal_rank == 0 {
+            return self.grid.nearest_point(here);
+        }
+        let around = self.grid.vertices_within(here, 1.5 * self.side_m);
+        match around.len() {
+            0 => self.grid.nearest_point(here),
+            n => self.grid.point(around[self.stage1_goal_rank % n]),
+        }
     }
 
     fn lowest_settled(&self) -> Option<RobotId> {

@@ -68,13 +68,15 @@ impl VertexTruth {
         let mut queue = VecDeque::new();
         for start in &world.robot_poses {
             let p = Point::new(start.x_m, start.y_m);
-            let v = grid.nearest_vertex(p);
-            // A start vertex counts only if the robot can get there in a straight line.
-            if free(v)
-                && world.segment_free(p, grid.point(v), radius_m * 0.5)
-                && visits.insert(v, Vec::new()).is_none()
-            {
-                queue.push_back(v);
+            // The search starts from every free vertex around a robot's start that it can
+            // drive to in a straight line (the nearest one may lie in a wall corner).
+            for v in grid.vertices_within(p, 1.5 * grid.side_m) {
+                if free(v)
+                    && world.segment_free(p, grid.point(v), radius_m * 0.5)
+                    && visits.insert(v, Vec::new()).is_none()
+                {
+                    queue.push_back(v);
+                }
             }
         }
         while let Some(v) = queue.pop_front() {

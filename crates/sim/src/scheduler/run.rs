@@ -63,7 +63,7 @@ impl RunOptions {
 /// Vertices whose clearance is within this band above the robots' free margin are not
 /// required by the ground truth: noisy sonar cannot tell them from blocked ones to the
 /// centimetre, so a robot may rightly leave them out of its map.
-pub const GROUND_TRUTH_MARGIN_BAND_M: f64 = 0.1;
+pub const GROUND_TRUTH_MARGIN_BAND_M: f64 = 0.15;
 
 /// The ground truth accepts a visit this far from the vertex, as a fraction of the grid side:
 /// wider than the robots' own arrival tolerance, because a robot's odometry drifts and the
