@@ -33,8 +33,8 @@ use wire::{Beacon, FLAG_SETTLED, Message};
 
 /// Ticks between beacons in stage 1 (each one a frame sample for every neighbour).
 const STAGE1_BEACON_TICKS: u64 = 2;
-/// Stage 1: how long a robot ready to end stage 1 tries to reach a vertex before it tries
-/// the next one around it (its nearest may lie in a wall corner).
+/// Stage 1: how long a robot tries to reach a vertex before it tries the next one around
+/// it (its nearest may lie in a wall corner).
 const STAGE1_VERTEX_PATIENCE_S: f64 = 15.0;
 /// Frame samples a neighbour needs before its values are used.
 const MIN_FRAME_SAMPLES: u32 = 3;
@@ -104,10 +104,10 @@ pub struct Search {
     /// Rounds since the leader last changed.
     leader_rounds: u32,
     agree_count: u32,
-    /// Stage 1: since when the robot could end stage 1 but for standing on a vertex, and
-    /// which of the vertices around it (0 = nearest) it is driving to. A robot that starts
-    /// in a corner may have an unreachable nearest vertex; it then tries the next one.
-    ready_since_tick: Option<u64>,
+    /// Stage 1: since when the robot has not stood on a vertex, and which of the vertices
+    /// around it (0 = nearest) it is driving to. A robot that starts in a corner may have
+    /// an unreachable nearest vertex; it then tries the next one.
+    off_vertex_since_tick: Option<u64>,
     stage1_goal_rank: usize,
     history: History,
     neighbours: Neighbours,
@@ -169,7 +169,7 @@ impl Search {
             },
             leader_rounds: 0,
             agree_count: 0,
-            ready_since_tick: None,
+            off_vertex_since_tick: None,
             stage1_goal_rank: 0,
             history: History::default(),
             neighbours: Neighbours::default(),
@@ -402,7 +402,7 @@ impl Search {
         }
         // Rule (2): drive to the nearest vertex of the current grid (or, when that one has
         // proved unreachable, the next nearest).
-        let goal = self.stage1_goal(here);
+        let goal = self.stage1_goal(here, obs);
         let on_vertex = (goal - here).norm() <= self.arrival_m;
         let elapsed_s = tick as f64 * self.tick_s;
         let alone_ticks = (self.params.alone_timeout_s / self.tick_s).ceil() as u64;
@@ -426,12 +426,16 @@ impl Search {
             self.grid = self.leadership.reference;
         }
         let ready = agreed || alone || timed_out;
-        if ready && !on_vertex {
-            let since = *self.ready_since_tick.get_or_insert(tick);
+        if on_vertex {
+            self.off_vertex_since_tick = None;
+        } else {
+            // Not on a vertex for the whole patience: the goal is unreachable (a wall
+            // corner, a robot parked on it), so try the next vertex around.
+            let since = *self.off_vertex_since_tick.get_or_insert(tick);
             let patience_ticks = (STAGE1_VERTEX_PATIENCE_S / self.tick_s).ceil() as u64;
             if tick >= since + patience_ticks {
                 self.stage1_goal_rank += 1;
-                self.ready_since_tick = Some(tick);
+                self.off_vertex_since_tick = Some(tick);
             }
         }
         if on_vertex && ready {
@@ -459,15 +463,40 @@ impl Search {
     }
 
     /// The vertex rule (2) drives to: the nearest one, or after each
-    /// [`STAGE1_VERTEX_PATIENCE_S`] of failing to reach it, the next one around the robot.
-    fn stage1_goal(&self, here: Point2<f64>) -> Point2<f64> {
+    /// [`STAGE1_VERTEX_PATIENCE_S`] of failing to reach it, the next one around the robot
+    /// that its sonar shows clear of walls by the free margin (a vertex next to a wall may
+    /// be unreachable within the arrival tolerance, the potential field holding the robot
+    /// off).
+    fn stage1_goal(&self, here: Point2<f64>, obs: &Observation) -> Point2<f64> {
         if self.stage1_goal_rank == 0 {
             return self.grid.nearest_point(here);
         }
+        let pose = &obs.odometry;
+        let hits: Vec<Point2<f64>> = obs
+            .sonar
+            .iter()
+            .filter(|s| s.range_m < self.limits.sonar_max_m - 1e-6)
+            .map(|s| {
+                let direction = pose.heading_rad + s.bearing_rad;
+                Point2::new(
+                    pose.x_m + s.range_m * direction.cos(),
+                    pose.y_m + s.range_m * direction.sin(),
+                )
+            })
+            .collect();
         let around = self.grid.vertices_within(here, 1.5 * self.side_m);
-        match around.len() {
+        let clear: Vec<VertexIndex> = around
+            .iter()
+            .copied()
+            .filter(|&v| {
+                let p = self.grid.point(v);
+                hits.iter().all(|h| (h - p).norm() >= self.margin_m)
+            })
+            .collect();
+        let choices = if clear.is_empty() { &around } else { &clear };
+        match choices.len() {
             0 => self.grid.nearest_point(here),
-            n => self.grid.point(around[self.stage1_goal_rank % n]),
+            n => self.grid.point(choices[(self.stage1_goal_rank - 1) % n]),
         }
     }
 
