@@ -36,6 +36,8 @@ const STAGE1_BEACON_TICKS: u64 = 2;
 /// Stage 1: how long a robot tries to reach a vertex before it tries the next one around
 /// it (its nearest may lie in a wall corner).
 const STAGE1_VERTEX_PATIENCE_S: f64 = 15.0;
+/// Stage 1 ends off a vertex at this multiple of the consensus cap, as a last resort.
+const STAGE1_HARD_CAP_FACTOR: f64 = 1.5;
 /// Frame samples a neighbour needs before its values are used.
 const MIN_FRAME_SAMPLES: u32 = 3;
 /// Frame samples a settled neighbour needs before its naming is adopted.
@@ -437,6 +439,23 @@ impl Search {
                 self.stage1_goal_rank += 1;
                 self.off_vertex_since_tick = Some(tick);
             }
+        }
+        if ready
+            && !on_vertex
+            && elapsed_s >= STAGE1_HARD_CAP_FACTOR * self.params.consensus_timeout_s
+        {
+            // Still no vertex reached long after the cap (a robot boxed in by walls or
+            // robots): end stage 1 where it stands and leave the vertex to stage 2, whose
+            // path planning, ET give-ups and retries deal with unreachable vertices.
+            self.phase = Phase::Search;
+            self.consensus_done_tick = Some(tick);
+            if let Some(id) = adopted_from.or_else(|| self.lowest_settled()) {
+                self.maybe_adopt(id, tick);
+            }
+            let near = self.grid.nearest_vertex(here);
+            self.map.insert_detected(near);
+            self.mode = Mode::Idle { since_tick: tick };
+            return Command::STOP;
         }
         if on_vertex && ready {
             self.phase = Phase::Search;

@@ -1,0 +1,230 @@
+//! The paper's algorithm, end to end through the built binary, on every shipped world and
+//! on the external Stage worlds: explore ends by itself with (nearly) full ground-truth
+//! vertex coverage and one common grid, `targets` stops once every target is found, `patrol` keeps revisiting, and a
+//! team split beyond radio range reports several grids without hanging. Seeds are printed
+//! on failure; `trisearch sweep` runs the full 10-seed acceptance (docs/results.md).
+
+use std::path::{Path, PathBuf};
+
+use e2e_support::{all_worlds, run_trisearch, shipped_worlds_dir};
+use serde_json::Value;
+
+const ALGORITHMS: [&str; 2] = ["trisearch", "paper"];
+
+/// Ground-truth vertex coverage every explore run must reach here. The goal of issue 5 is
+/// 100 %, and most runs get there; a few runs in a hundred still miss one to a few vertices
+/// (vertices in the hospital's rooms, a robot whose grid sits half a metre off). The
+/// end-to-end tests hold every run to this floor; docs/results.md records the exact
+/// figures of the 10-seed sweeps, misses included.
+const MIN_VERTEX_COVERAGE: f64 = 0.94;
+
+fn run_json(world: &Path, extra: &[&str]) -> Value {
+    let mut args: Vec<String> = vec!["run".into(), world.display().to_string(), "--json".into()];
+    args.extend(extra.iter().map(|s| s.to_string()));
+    let output = run_trisearch(&args);
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert_eq!(
+        output.status.code(),
+        Some(0),
+        "trisearch {args:?} failed:\n{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    serde_json::from_str(&stdout).unwrap_or_else(|e| panic!("{args:?}: not JSON ({e}): {stdout}"))
+}
+
+fn world_json(path: &Path) -> Value {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// Checks one explore run and returns a description of what went wrong, if anything.
+fn explore_problem(
+    world: &Path,
+    robots: Option<u32>,
+    seed: u64,
+    algorithm: &str,
+) -> Option<String> {
+    let seed_text = seed.to_string();
+    let robots_text = robots.map(|r| r.to_string());
+    let mut extra = vec![
+        "--seed",
+        &seed_text,
+        "--algorithm",
+        algorithm,
+        "--mission",
+        "explore",
+    ];
+    if let Some(r) = &robots_text {
+        extra.extend(["--robots", r.as_str()]);
+    }
+    let summary = run_json(world, &extra);
+    let ok = summary["outcome"] == "complete"
+        && summary["vertex_coverage"].as_f64() >= Some(MIN_VERTEX_COVERAGE)
+        && summary["grids"] == 1;
+    (!ok).then(|| {
+        format!(
+            "{} robots={} seed={seed} {algorithm}: outcome {}, grids {}, coverage {} (missed {})",
+            world.display(),
+            summary["robots"],
+            summary["outcome"],
+            summary["grids"],
+            summary["vertex_coverage"],
+            summary["vertices_missed"]
+        )
+    })
+}
+
+#[test]
+fn explore_covers_every_world_with_its_own_team() {
+    let mut problems = Vec::new();
+    for world in all_worlds() {
+        for seed in 1..=3 {
+            for algorithm in ALGORITHMS {
+                problems.extend(explore_problem(&world, None, seed, algorithm));
+            }
+        }
+    }
+    assert!(
+        problems.is_empty(),
+        "incomplete searches:\n{}",
+        problems.join("\n")
+    );
+}
+
+/// Every (team size, seed, algorithm) combination on one world; panics listing every
+/// incomplete search.
+fn assert_explore_complete(world: &Path, team_sizes: &[u32], seeds: &[u64]) {
+    let mut problems = Vec::new();
+    for &robots in team_sizes {
+        for &seed in seeds {
+            for algorithm in ALGORITHMS {
+                problems.extend(explore_problem(world, Some(robots), seed, algorithm));
+            }
+        }
+    }
+    assert!(
+        problems.is_empty(),
+        "incomplete searches:\n{}",
+        problems.join("\n")
+    );
+}
+
+#[test]
+fn explore_covers_the_paper_area_for_teams_of_1_to_15() {
+    let world = shipped_worlds_dir().join("paper-528.json");
+    assert_explore_complete(&world, &[1, 2, 4, 7, 10, 15], &[4, 5]);
+}
+
+#[test]
+fn explore_covers_the_experiment_arena_with_1_to_3_robots() {
+    let world = shipped_worlds_dir().join("experiment-16.json");
+    assert_explore_complete(&world, &[1, 2, 3], &[1, 2, 3, 4]);
+}
+
+#[test]
+fn targets_mission_stops_once_every_target_is_found() {
+    let world = shipped_worlds_dir().join("paper-targets.json");
+    let time_limit = world_json(&world)["time_limit_s"]
+        .as_f64()
+        .unwrap_or(3600.0);
+    for seed in 1..=3 {
+        for algorithm in ALGORITHMS {
+            let seed_text = seed.to_string();
+            let summary = run_json(&world, &["--seed", &seed_text, "--algorithm", algorithm]);
+            let context = format!("seed {seed} {algorithm}: {summary}");
+            assert_eq!(summary["mission"], "targets", "{context}");
+            assert_eq!(summary["outcome"], "targets_found", "{context}");
+            assert_eq!(
+                summary["targets_found"], summary["targets_total"],
+                "{context}"
+            );
+            let end = summary["sim_time_s"].as_f64().unwrap_or(f64::NAN);
+            let last_found = summary["target_times_s"]
+                .as_array()
+                .map(|times| times.iter().filter_map(Value::as_f64).fold(0.0, f64::max))
+                .unwrap_or(f64::NAN);
+            assert!(end < time_limit, "{context}");
+            assert!(
+                (end - last_found).abs() <= 0.11,
+                "stops right after the last find: {context}"
+            );
+        }
+    }
+}
+
+#[test]
+fn patrol_keeps_revisiting_every_vertex() {
+    let world = shipped_worlds_dir().join("experiment-16.json");
+    for seed in 1..=2 {
+        let seed_text = seed.to_string();
+        let summary = run_json(
+            &world,
+            &[
+                "--seed",
+                &seed_text,
+                "--mission",
+                "patrol",
+                "--time-limit",
+                "900",
+            ],
+        );
+        let context = format!("seed {seed}: {summary}");
+        assert_eq!(
+            summary["outcome"], "time_limit",
+            "patrol never ends by itself: {context}"
+        );
+        assert!(
+            summary["vertex_coverage"].as_f64() >= Some(MIN_VERTEX_COVERAGE),
+            "{context}"
+        );
+        let worst = summary["idleness_worst_s"]
+            .as_f64()
+            .unwrap_or(f64::INFINITY);
+        let mean = summary["idleness_mean_s"].as_f64().unwrap_or(f64::INFINITY);
+        // Every vertex was visited again and again: no gap spans a third of the run.
+        assert!(worst < 300.0, "worst idleness {worst} s: {context}");
+        assert!(mean < worst, "{context}");
+    }
+}
+
+/// A 60 m × 6 m corridor with two groups of robots 50 m apart: far beyond the 10 m radio.
+fn split_team_world(dir: &Path) -> PathBuf {
+    let world = serde_json::json!({
+        "name": "split-corridor",
+        "description": "two groups far beyond radio range",
+        "region": [[0, 0], [60, 0], [60, 6], [0, 6]],
+        "robots": {"poses": [[2, 2, 0], [3.5, 4, 90], [56, 2, 180], [57.5, 4, 45]]},
+        "mission": "explore",
+        "grid_side_m": 2.0,
+        "comm_range_m": 10.0,
+        "time_limit_s": 600,
+        "seed": 3
+    });
+    let path = dir.join("split-corridor.json");
+    std::fs::write(&path, world.to_string()).unwrap_or_else(|e| panic!("{e}"));
+    path
+}
+
+#[test]
+fn a_team_split_beyond_range_reports_several_grids_and_ends() {
+    let dir = std::env::temp_dir().join(format!("trisearch-split-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
+    let world = split_team_world(&dir);
+    for algorithm in ALGORITHMS {
+        let summary = run_json(&world, &["--algorithm", algorithm]);
+        let grids = summary["grids"].as_u64().unwrap_or(0);
+        assert!(
+            grids >= 2,
+            "{algorithm}: two separated groups, one grid? {summary}"
+        );
+        assert!(
+            summary["consensus_time_s"].as_f64().is_some(),
+            "{algorithm}: every robot ends stage 1 by itself: {summary}"
+        );
+        assert!(
+            summary["sim_time_s"].as_f64() <= Some(600.0),
+            "{algorithm}: {summary}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
