@@ -34,6 +34,29 @@ pub struct ControllerContext {
     pub targets_total: u32,
 }
 
+impl ControllerContext {
+    /// A Pioneer 3DX on the paper's settings (r = 2 m, r_c = 10 m, 0.4 m/s, 100 °/s, sonar
+    /// 0.1–5 m, r_s = r/√3, explore): what a robot configured by hand, or a test, starts from.
+    pub fn pioneer(id: RobotId, seed: u64) -> ControllerContext {
+        ControllerContext {
+            id,
+            seed,
+            tick_s: 0.1,
+            radius_m: 0.25,
+            wheel_base_m: 0.33,
+            max_speed_m_s: 0.4,
+            max_turn_rate_rad_s: 100f64.to_radians(),
+            sonar_min_range_m: 0.1,
+            sonar_max_range_m: 5.0,
+            comm_range_m: 10.0,
+            grid_side_m: 2.0,
+            sensing_range_m: 2.0 / 3f64.sqrt(),
+            mission: MissionKind::Explore,
+            targets_total: 0,
+        }
+    }
+}
+
 /// One tick's reply of a controller: what to drive and what to broadcast.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Reply {

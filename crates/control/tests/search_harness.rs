@@ -18,20 +18,10 @@ const SONAR_DEG: [f64; 16] = [
 
 fn context(id: u32, mission: MissionKind, targets_total: u32) -> ControllerContext {
     ControllerContext {
-        id,
-        seed: 7 + u64::from(id),
-        tick_s: 0.1,
-        radius_m: 0.25,
-        wheel_base_m: 0.33,
-        max_speed_m_s: 0.4,
-        max_turn_rate_rad_s: 100f64.to_radians(),
-        sonar_min_range_m: 0.1,
-        sonar_max_range_m: 5.0,
-        comm_range_m: 10.0,
-        grid_side_m: 2.0,
         sensing_range_m: 1.15,
         mission,
         targets_total,
+        ..ControllerContext::pioneer(id, 7 + u64::from(id))
     }
 }
 

@@ -2,27 +2,12 @@
 //! contained; replies come back in robot-id order whatever the thread timing.
 
 use trisearch_control::{
-    Command, Controller, ControllerContext, MissionKind, Observation, Outgoing, Received, Reply,
+    Command, Controller, ControllerContext, Observation, Outgoing, Received, Reply,
 };
 use trisearch_sim::scheduler::agents::{AgentOptions, AgentPool, Outcome};
 
 fn context(id: u32) -> ControllerContext {
-    ControllerContext {
-        id,
-        seed: u64::from(id),
-        tick_s: 0.1,
-        radius_m: 0.25,
-        wheel_base_m: 0.33,
-        max_speed_m_s: 0.4,
-        max_turn_rate_rad_s: 1.7,
-        sonar_min_range_m: 0.1,
-        sonar_max_range_m: 5.0,
-        comm_range_m: 10.0,
-        grid_side_m: 2.0,
-        sensing_range_m: 1.15,
-        mission: MissionKind::Explore,
-        targets_total: 0,
-    }
+    ControllerContext::pioneer(id, u64::from(id))
 }
 
 /// Counts its ticks and echoes (id, tick, count, inbox size) so the test can check that each

@@ -150,26 +150,10 @@ impl Controller for Wander {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::controller::MissionKind;
     use crate::observation::SonarReading;
 
     fn context() -> ControllerContext {
-        ControllerContext {
-            id: 2,
-            seed: 9,
-            tick_s: 0.1,
-            radius_m: 0.25,
-            wheel_base_m: 0.33,
-            max_speed_m_s: 0.4,
-            max_turn_rate_rad_s: 100f64.to_radians(),
-            sonar_min_range_m: 0.1,
-            sonar_max_range_m: 5.0,
-            comm_range_m: 10.0,
-            grid_side_m: 2.0,
-            sensing_range_m: 1.15,
-            mission: MissionKind::Explore,
-            targets_total: 0,
-        }
+        ControllerContext::pioneer(2, 9)
     }
 
     fn observation(tick: u64, front_range_m: f64) -> Observation {
