@@ -153,3 +153,88 @@ fn bad_run_flags_exit_2_with_a_message() {
         assert!(!stderr.contains("panicked"), "{args:?}:\n{stderr}");
     }
 }
+
+#[test]
+fn sweep_runs_every_combination_and_does_not_depend_on_thread_timing() {
+    let args = [
+        "sweep",
+        "worlds/experiment-16.json",
+        "--robots",
+        "1,2",
+        "--seeds",
+        "2",
+        "--format",
+        "csv",
+        "--quiet",
+    ];
+    let first = run_trisearch(args);
+    assert_eq!(
+        first.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
+    let csv = String::from_utf8_lossy(&first.stdout).to_string();
+    let rows: Vec<&str> = csv.lines().filter(|l| !l.is_empty()).collect();
+    // Header, then 2 algorithms × 2 team sizes × 2 seeds.
+    assert_eq!(rows.len(), 1 + 8, "{csv}");
+    assert!(
+        rows[0].starts_with("algorithm,robots,seed,outcome"),
+        "{csv}"
+    );
+    for algorithm in ["trisearch", "paper"] {
+        assert_eq!(
+            rows.iter()
+                .filter(|r| r.starts_with(&format!("{algorithm},")))
+                .count(),
+            4,
+            "{csv}"
+        );
+    }
+    // Two runs at a time, finishing in any order: the table is sorted, so it is the same.
+    let mut jobs_one = args.to_vec();
+    jobs_one.extend(["--jobs", "1"]);
+    let second = run_trisearch(&jobs_one);
+    assert_eq!(
+        csv,
+        String::from_utf8_lossy(&second.stdout),
+        "sweep output changed"
+    );
+}
+
+#[test]
+fn sweep_and_bench_refuse_bad_team_sizes() {
+    let cases: [&[&str]; 3] = [
+        &["sweep", "worlds/open-400.json", "--robots", "0"],
+        &["sweep", "worlds/open-400.json", "--robots", "5-2"],
+        &["bench", "--robots", "x", "--ticks", "1"],
+    ];
+    for args in cases {
+        let output = run_trisearch(args);
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains("team-size list"), "{args:?}: {stderr}");
+    }
+}
+
+#[test]
+fn bench_reports_speed_and_memory() {
+    let output = run_trisearch(["bench", "--robots", "3,12", "--ticks", "20", "--json"]);
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert_eq!(output.status.code(), Some(0), "{stdout}");
+    let report: Value = serde_json::from_str(&stdout).unwrap_or_else(|e| panic!("{e}: {stdout}"));
+    let rows = report["rows"].as_array().expect("rows");
+    assert_eq!(rows.len(), 2, "{report}");
+    for (row, robots) in rows.iter().zip([3, 12]) {
+        assert_eq!(row["robots"], robots, "{report}");
+        assert_eq!(row["ticks"], 20, "{report}");
+        assert!(row["ticks_per_s"].as_f64() > Some(0.0), "{report}");
+        assert!(
+            row["handshake_us_per_robot"].as_f64() > Some(0.0),
+            "{report}"
+        );
+    }
+    if std::path::Path::new("/proc/self/status").exists() {
+        assert!(report["peak_resident_mb"].as_f64() > Some(1.0), "{report}");
+    }
+}

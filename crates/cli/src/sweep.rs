@@ -215,7 +215,7 @@ pub fn markdown(runs: &[SweepRun], algorithms: &[String], robots: &[u32]) -> Str
                 .map(|r| r.sim_time_s)
                 .collect()
         };
-        let rows: [(&str, &RowFormatter<'_>); 8] = [
+        let rows: [(&str, &RowFormatter<'_>); 9] = [
             ("Min", &|g| {
                 fmt_min(times(g).into_iter().fold(f64::INFINITY, f64::min))
             }),
@@ -237,6 +237,10 @@ pub fn markdown(runs: &[SweepRun], algorithms: &[String], robots: &[u32]) -> Str
                 } else {
                     "—".to_string()
                 }
+            }),
+            ("runs at 100 %", &|g| {
+                let full = g.iter().filter(|r| r.vertex_coverage == Some(1.0)).count();
+                format!("{full}/{}", g.len())
             }),
             ("one grid", &|g| {
                 format!(
