@@ -150,7 +150,7 @@ impl Summary {
         ));
         lines.push(match (self.consensus_time_s, self.grids) {
             (Some(t), Some(g)) => format!(
-                "  stage 1    {} , {g} grid{}",
+                "  stage 1    {}, {g} grid{}",
                 minutes(t),
                 if g == 1 { "" } else { "s" }
             ),
