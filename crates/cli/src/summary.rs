@@ -3,6 +3,7 @@
 //! `null`, never invented.
 
 use serde::Serialize;
+use trisearch_sim::ContactCounts;
 use trisearch_sim::radio::DropCounts;
 use trisearch_sim::scheduler::{FailedRobot, RunOutcome, RunReport};
 use trisearch_world::Mission;
@@ -18,13 +19,6 @@ pub struct PacketSummary {
     pub delivered_bytes: u64,
     pub duplicates: u64,
     pub dropped_by_cause: DropCounts,
-}
-
-/// Contacts of robots with walls and with each other.
-#[derive(Debug, Serialize)]
-pub struct CollisionSummary {
-    pub robot_wall: u64,
-    pub robot_robot: u64,
 }
 
 /// The `--json` object; field order is the order printed.
@@ -53,7 +47,8 @@ pub struct Summary {
     pub idleness_mean_s: Option<f64>,
     pub idleness_worst_s: Option<f64>,
     pub distance_m: Vec<f64>,
-    pub collisions: CollisionSummary,
+    /// Contacts of robots with walls (`robot_wall`) and with each other (`robot_robot`).
+    pub collisions: ContactCounts,
     pub packets: PacketSummary,
     pub failed_robots: Vec<FailedRobot>,
     pub faults: usize,
@@ -110,10 +105,7 @@ impl Summary {
                 .filter(|_| patrol)
                 .map(|v| round(v.idleness_worst_s, 1)),
             distance_m: report.distance_m.iter().map(|d| round(*d, 2)).collect(),
-            collisions: CollisionSummary {
-                robot_wall: report.contacts.robot_wall,
-                robot_robot: report.contacts.robot_robot,
-            },
+            collisions: report.contacts,
             packets: PacketSummary {
                 sent: total.sent_packets,
                 delivered: total.delivered_packets,

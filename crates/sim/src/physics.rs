@@ -64,7 +64,7 @@ pub struct WheelMotion {
 }
 
 /// Contact starts counted since the beginning of the run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
 pub struct ContactCounts {
     /// A robot started touching a wall or an obstacle.
     pub robot_wall: u64,
