@@ -11,7 +11,6 @@ use rapier2d::prelude::{
 use trisearch_control::{Command, Observation};
 use trisearch_sim::sonar::PIONEER_SONAR_DEG;
 use trisearch_sim::{Arena, ArenaConfig, PhysicsWorld};
-use trisearch_world::spec::{FaultsSpec, Mission, RadioSpec, RobotSpec};
 use trisearch_world::{Obstacle, Point, Polygon, Pose, World};
 
 fn main() {
@@ -100,22 +99,8 @@ fn place(region: &Polygon, obstacles: &[Obstacle], n: usize) -> Vec<Pose> {
 fn world(region: Polygon, obstacles: Vec<Obstacle>, n: usize) -> World {
     let robot_poses = place(&region, &obstacles, n);
     World {
-        name: format!("bench-{n}"),
-        description: None,
-        region,
-        obstacles,
-        robot_poses,
         targets: vec![Point::new(5.0, 5.0), Point::new(12.0, 15.0)],
-        mission: Mission::Explore,
-        grid_side_m: 2.0,
-        comm_range_m: 10.0,
-        sensing_range_m: 2.0 / 3f64.sqrt(),
-        max_speed_m_s: 0.4,
-        time_limit_s: 3600.0,
-        seed: 1,
-        robot: RobotSpec::default(),
-        radio: RadioSpec::default(),
-        faults: FaultsSpec::default(),
+        ..World::from_geometry(format!("bench-{n}"), region, obstacles, robot_poses)
     }
 }
 

@@ -5,6 +5,7 @@
 
 use nalgebra::Point2;
 
+use crate::spec::defaults;
 pub use crate::spec::{FaultsSpec, Mission, RadioSpec, RobotSpec};
 
 /// A point in world coordinates, metres.
@@ -59,4 +60,36 @@ pub struct World {
     pub radio: RadioSpec,
     /// Fault injection plan.
     pub faults: FaultsSpec,
+}
+
+impl World {
+    /// A world built in code from its geometry, with every other setting at the file
+    /// format's defaults (the paper's r = 2 m, r_c = 10 m, 0.4 m/s, Pioneer robot, ideal
+    /// radio, no faults, explore). Nothing is validated: benches and tests that build
+    /// geometry in code must give a counter-clockwise region and free start poses.
+    pub fn from_geometry(
+        name: impl Into<String>,
+        region: Polygon,
+        obstacles: Vec<Obstacle>,
+        robot_poses: Vec<Pose>,
+    ) -> World {
+        World {
+            name: name.into(),
+            description: None,
+            region,
+            obstacles,
+            robot_poses,
+            targets: Vec::new(),
+            mission: Mission::Explore,
+            grid_side_m: defaults::GRID_SIDE_M,
+            comm_range_m: defaults::COMM_RANGE_M,
+            sensing_range_m: defaults::GRID_SIDE_M / 3f64.sqrt(),
+            max_speed_m_s: defaults::MAX_SPEED_M_S,
+            time_limit_s: defaults::TIME_LIMIT_S,
+            seed: defaults::SEED,
+            robot: RobotSpec::default(),
+            radio: RadioSpec::default(),
+            faults: FaultsSpec::default(),
+        }
+    }
 }

@@ -5,7 +5,7 @@
 
 use trisearch_control::{Command, Observation};
 use trisearch_sim::{Arena, ArenaConfig};
-use trisearch_world::spec::{FaultsSpec, Mission, RadioSpec, RobotSpec};
+use trisearch_world::spec::RobotSpec;
 use trisearch_world::{Obstacle, Point, Polygon, Pose, World};
 
 pub fn pose(x_m: f64, y_m: f64, heading_deg: f64) -> Pose {
@@ -29,24 +29,12 @@ pub fn rectangle(x0: f64, y0: f64, x1: f64, y1: f64) -> Polygon {
 
 /// A `side_m` × `side_m` square room with its corner at the origin.
 pub fn square_world(side_m: f64, robots: Vec<Pose>) -> World {
-    World {
-        name: "test".to_string(),
-        description: None,
-        region: rectangle(0.0, 0.0, side_m, side_m),
-        obstacles: Vec::new(),
-        robot_poses: robots,
-        targets: Vec::new(),
-        mission: Mission::Explore,
-        grid_side_m: 2.0,
-        comm_range_m: 10.0,
-        sensing_range_m: 2.0 / 3f64.sqrt(),
-        max_speed_m_s: 0.4,
-        time_limit_s: 3600.0,
-        seed: 1,
-        robot: RobotSpec::default(),
-        radio: RadioSpec::default(),
-        faults: FaultsSpec::default(),
-    }
+    World::from_geometry(
+        "test",
+        rectangle(0.0, 0.0, side_m, side_m),
+        Vec::new(),
+        robots,
+    )
 }
 
 pub fn circle(x: f64, y: f64, radius_m: f64) -> Obstacle {
