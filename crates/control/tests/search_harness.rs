@@ -213,9 +213,11 @@ fn maps_converge_across_a_relay_chain() {
     let m0 = team.robots[0].map().clone();
     let m2 = team.robots[2].map().clone();
     assert_eq!(team.robots[2].anchor(), 0);
-    // Whatever 2 visited, 0 knows visited (relayed by 1).
+    // Whatever 2 visited, 0 knows visited (relayed by 1), allowing the relay a few
+    // seconds for the visits of the last moments.
+    const RELAY_TICKS: u64 = 50;
     for (v, r) in m2.iter() {
-        if r.last_visit_tick.is_some() {
+        if r.last_visit_tick.is_some_and(|t| t + RELAY_TICKS <= 600) {
             assert!(
                 m0.get(v).is_some_and(|r0| r0.last_visit_tick.is_some()),
                 "{v:?}"

@@ -43,7 +43,7 @@ fn sonar_against_wall(pose: &OdometryPose, wall_y: f64) -> Vec<SonarReading> {
 
 fn record(mapper: &mut Mapper, tick: u64, pose: &OdometryPose, wall_y: f64) {
     let sonar = sonar_against_wall(pose, wall_y);
-    mapper.record(tick, pose, &sonar, &[], RADIUS, MAX_RANGE, 40, 12);
+    mapper.record(tick, pose, &sonar, &[], RADIUS, MAX_RANGE, 40, 12, None);
 }
 
 fn pose(x: f64, y: f64, heading_deg: f64) -> OdometryPose {

@@ -23,11 +23,14 @@ use nalgebra::{Point2, Vector2};
 use trisearch_lattice::{Grid, TopoMap, VertexIndex, normalize_angle};
 
 use crate::observation::{NeighbourReading, OdometryPose, SonarReading};
+use crate::search::navigation::NavMap;
 
 /// Side of a hit bucket, metres.
 const CELL_M: f64 = 0.5;
 /// Hits within this distance of a sensed robot (centre) are that robot, not a wall.
 const ROBOT_ECHO_EXTRA_M: f64 = 0.35;
+/// A hit this close to one already kept is the same spot.
+const DUPLICATE_HIT_M: f64 = 0.03;
 
 #[derive(Debug, Clone, Copy)]
 struct Ray {
@@ -44,6 +47,10 @@ pub enum Verdict {
     Free,
     Blocked,
     Unknown,
+    /// Clear and seen empty, but the straight segment to it passes too close to a hit (a
+    /// door jamb, a corner): `paper` counts it blocked, `trisearch` looks for a way round
+    /// on its raster.
+    Occluded,
 }
 
 /// Rays and hits.
@@ -82,6 +89,7 @@ impl Mapper {
         max_range_m: f64,
         memory_ticks: u64,
         hits_per_cell: usize,
+        mut nav: Option<&mut NavMap>,
     ) {
         while self
             .rays
@@ -121,10 +129,22 @@ impl Mapper {
             });
             if echo && !robot_echo {
                 let bucket = self.hits.entry(cell_of(hit)).or_default();
-                if bucket.len() >= hits_per_cell.max(1) {
-                    bucket.pop_front();
+                // The same spot seen again adds nothing, and would push the other spots
+                // of the cell out of the bucket (a robot standing still sees one point
+                // of a wall many times; holes in a wall would open paths through it).
+                if bucket.iter().any(|h| (h - hit).norm() < DUPLICATE_HIT_M) {
+                    continue;
+                }
+                if bucket.len() >= hits_per_cell.max(1)
+                    && let Some(old) = bucket.pop_front()
+                    && let Some(nav) = nav.as_deref_mut()
+                {
+                    nav.stamp(old, -1);
                 }
                 bucket.push_back(hit);
+                if let Some(nav) = nav.as_deref_mut() {
+                    nav.stamp(hit, 1);
+                }
             }
         }
     }
@@ -157,11 +177,10 @@ impl Mapper {
         evidence_width_m: f64,
     ) -> Verdict {
         let v = grid.point(candidate);
-        if self.clearance_of_segment(v, v, margin_m) < margin_m
-            || self.clearance_of_segment(from, v, edge_margin_m) < edge_margin_m
-        {
+        if self.clearance_of_segment(v, v, margin_m) < margin_m {
             return Verdict::Blocked;
         }
+        let occluded = self.clearance_of_segment(from, v, edge_margin_m) < edge_margin_m;
         let evidenced = self.rays.iter().any(|ray| {
             let d = v - ray.origin;
             let t = d.dot(&ray.direction);
@@ -169,10 +188,13 @@ impl Mapper {
                 && t + margin_m <= ray.free_m
                 && (d - ray.direction * t).norm() <= evidence_width_m
         });
-        if evidenced {
-            Verdict::Free
-        } else {
-            Verdict::Unknown
+        match (evidenced, occluded) {
+            (true, false) => Verdict::Free,
+            (true, true) => Verdict::Occluded,
+            // Nothing seen there, and no straight way: as good as blocked from here (it
+            // gets its chance from another vertex).
+            (false, true) => Verdict::Blocked,
+            (false, false) => Verdict::Unknown,
         }
     }
 

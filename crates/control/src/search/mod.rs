@@ -11,6 +11,7 @@ pub mod mapping;
 pub mod mission;
 pub mod motion;
 pub mod naming;
+pub mod navigation;
 pub mod params;
 pub mod planner;
 pub mod sharing;
@@ -26,6 +27,7 @@ use crate::observation::{Command, Observation, Outgoing, Received, RobotId};
 use consensus::{History, Leadership, Neighbours, grid_near, rule_one};
 use mapping::{Mapper, Verdict};
 use motion::Limits;
+use navigation::NavMap;
 pub use params::{Params, Variant, arrival_tolerance_m, free_margin_m};
 use planner::{Claim, Claims, GoalRule, Plan};
 use sharing::Sharer;
@@ -48,6 +50,11 @@ const INTENT_TICKS: u64 = 10;
 const IDLE_RETRY_TICKS: u64 = 5;
 /// Longest in-place sweep, ticks.
 const SCAN_MAX_TICKS: u64 = 40;
+/// trisearch: a vertex seen from here is mapped when the way to it is at most this many
+/// times the detection radius.
+const REACH_DETOUR_FACTOR: f64 = 2.0;
+/// trisearch: ticks between map makings while driving.
+const SURVEY_ON_THE_WAY_TICKS: u64 = 5;
 /// A target is left at once when a hit is this much closer than the margin to it.
 const BLOCKED_SLACK_M: f64 = 0.03;
 
@@ -114,6 +121,8 @@ pub struct Search {
     history: History,
     neighbours: Neighbours,
     mapper: Mapper,
+    /// trisearch: the inflated hit raster it plans on (unused by `paper`).
+    nav: NavMap,
     map: TopoMap,
     sharer: Sharer,
     claims: Claims,
@@ -125,6 +134,10 @@ pub struct Search {
     pending: mapping::Pending,
     /// This robot's own ET give-ups per vertex (bounds the retries).
     give_ups: std::collections::BTreeMap<VertexIndex, u32>,
+    /// trisearch: vertices the team's sonar showed walled in (never retried), and how many
+    /// of them were last sent.
+    walled: BTreeSet<VertexIndex>,
+    walled_sent: usize,
     /// Work left besides unvisited vertices (retries, looks), as of the last plan.
     open_work: usize,
     /// The latest odometry position.
@@ -176,6 +189,7 @@ impl Search {
             history: History::default(),
             neighbours: Neighbours::default(),
             mapper: Mapper::default(),
+            nav: NavMap::new(context.radius_m + mapping::EDGE_MARGIN_EXTRA_M),
             map: TopoMap::new(),
             sharer: Sharer::default(),
             claims: Claims::default(),
@@ -185,6 +199,8 @@ impl Search {
             mode: Mode::Idle { since_tick: 0 },
             pending: mapping::Pending::default(),
             give_ups: std::collections::BTreeMap::new(),
+            walled: BTreeSet::new(),
+            walled_sent: 0,
             open_work: 0,
             here: Point2::origin(),
         }
@@ -277,6 +293,11 @@ impl Search {
                 }
             }
             Message::Targets { ids } => self.targets.extend(ids),
+            Message::Walled { anchor, vertices } => {
+                if anchor == self.anchor && self.phase != Phase::Consensus {
+                    self.walled.extend(vertices);
+                }
+            }
         }
     }
 
@@ -301,6 +322,13 @@ impl Search {
         self.my_claim = None;
         self.pending.clear();
         self.give_ups.clear();
+        self.walled = match adoption {
+            naming::Adoption::Renamed(rename) => {
+                self.walled.iter().map(|v| rename.apply(*v)).collect()
+            }
+            naming::Adoption::NewLattice => BTreeSet::new(),
+        };
+        self.walled_sent = 0;
         // Names changed: plan afresh from the vertex the robot is nearest to.
         self.mode = match adoption {
             naming::Adoption::Renamed(_) => Mode::Idle { since_tick: tick },
@@ -316,11 +344,7 @@ impl Search {
         let p = self.here;
         let at = self.grid.nearest_vertex(p);
         Mode::Travel {
-            plan: Plan {
-                target: at,
-                path: vec![at],
-                length_m: self.grid.distance_to_vertex_m(p, at),
-            },
+            plan: Plan::straight(&self.grid, p, at),
             next: 0,
             started_tick: tick,
             budget_ticks: self.budget_ticks(self.side_m),
@@ -590,7 +614,7 @@ impl Search {
     /// in the map and that the sonar left unknown (neither free nor blocked).
     fn survey(&mut self, at: VertexIndex) -> Vec<VertexIndex> {
         let radius_m = self.params.detect_radius_sides * self.side_m;
-        let verdicts = self.mapper.survey(
+        let mut verdicts = self.mapper.survey(
             &self.grid,
             at,
             radius_m,
@@ -598,6 +622,7 @@ impl Search {
             self.limits.radius_m + mapping::EDGE_MARGIN_EXTRA_M,
             self.params.evidence_width_m,
         );
+        self.settle_occluded(&mut verdicts);
         let mut unsettled = Vec::new();
         for (v, verdict) in verdicts {
             match verdict {
@@ -613,6 +638,69 @@ impl Search {
             }
         }
         unsettled
+    }
+
+    /// trisearch, while driving: map making from where the robot is, not only at vertices
+    /// (a door passed between two vertices shows the room behind it for a moment only).
+    fn survey_on_the_way(&mut self) {
+        let radius_m = self.params.detect_radius_sides * self.side_m;
+        let here = self.here;
+        let edge_margin_m = self.limits.radius_m + mapping::EDGE_MARGIN_EXTRA_M;
+        let mut verdicts: Vec<(VertexIndex, Verdict)> = self
+            .grid
+            .vertices_within(here, radius_m)
+            .into_iter()
+            .filter(|v| !self.map.contains(*v))
+            .map(|v| {
+                let verdict = self.mapper.verdict(
+                    &self.grid,
+                    here,
+                    v,
+                    self.margin_m,
+                    edge_margin_m,
+                    self.params.evidence_width_m,
+                );
+                (v, verdict)
+            })
+            .collect();
+        self.settle_occluded(&mut verdicts);
+        for (v, verdict) in verdicts {
+            if verdict == Verdict::Free {
+                self.map.insert_detected(v);
+                self.pending.settled(v);
+            }
+        }
+    }
+
+    /// Occluded candidates (seen empty, no straight way): `paper` counts them blocked;
+    /// `trisearch` maps those its raster has a way to within a few sides (through a door,
+    /// round a corner).
+    fn settle_occluded(&self, verdicts: &mut [(VertexIndex, Verdict)]) {
+        let new: Vec<usize> = verdicts
+            .iter()
+            .enumerate()
+            .filter(|(_, (v, verdict))| *verdict == Verdict::Occluded && !self.map.contains(*v))
+            .map(|(i, _)| i)
+            .collect();
+        for (_, verdict) in verdicts.iter_mut() {
+            if *verdict == Verdict::Occluded {
+                *verdict = Verdict::Blocked;
+            }
+        }
+        if new.is_empty() || !self.is_trisearch() {
+            return;
+        }
+        let points: Vec<Point2<f64>> = new
+            .iter()
+            .map(|i| self.grid.point(verdicts[*i].0))
+            .collect();
+        let bound_m = REACH_DETOUR_FACTOR * self.params.detect_radius_sides * self.side_m;
+        let reached = self.nav.reachable(self.here, &points, bound_m);
+        for (i, ok) in new.into_iter().zip(reached) {
+            if ok {
+                verdicts[i].1 = Verdict::Free;
+            }
+        }
     }
 
     fn goal_rule(&self, tick: u64) -> GoalRule {
@@ -631,29 +719,34 @@ impl Search {
         self.mapper.clearance_of_segment(p, p, need_m) < need_m
     }
 
-    /// The lattice path from `at` to `to` over the map (trisearch) or the straight line
-    /// (paper), as a plan.
-    fn plan_to(&self, here: Point2<f64>, at: VertexIndex, to: VertexIndex) -> Plan {
-        let straight = Plan {
-            target: to,
-            path: vec![to],
-            length_m: self.grid.distance_to_vertex_m(here, to),
-        };
-        if !self.is_trisearch() {
-            return straight;
+    /// The way to `to` on the raster (trisearch) or the straight line (paper), as a plan.
+    fn plan_to(&self, here: Point2<f64>, to: VertexIndex) -> Plan {
+        if self.is_trisearch()
+            && let Some(plan) =
+                planner::nearest_on_raster(&self.grid, &self.nav, here, &[to], false)
+        {
+            return plan;
         }
-        match trisearch_lattice::shortest_path(&self.map, at, to, |_| true) {
-            Some(path) => {
-                let length_m = self.side_m * path.len().saturating_sub(1) as f64
-                    + (self.grid.point(at) - here).norm();
-                let path: Vec<VertexIndex> = path.into_iter().skip_while(|v| *v == at).collect();
-                Plan {
-                    target: to,
-                    path: if path.is_empty() { vec![to] } else { path },
-                    length_m,
-                }
-            }
-            None => straight,
+        Plan::straight(&self.grid, here, to)
+    }
+
+    /// trisearch found no way to any unvisited vertex it may take: those that nobody else
+    /// claimed are given up (and the give-up shared), so that the robot can finish and a
+    /// robot that can reach them retries them at the end.
+    fn give_up_unreachable(&mut self, tick: u64) {
+        let rule = self.goal_rule(tick);
+        let stuck: Vec<VertexIndex> = self
+            .map
+            .iter()
+            .filter(|(v, r)| rule.accepts(r) && !self.claims.claimed(*v))
+            .map(|(v, _)| v)
+            .collect();
+        if self.mission == MissionKind::Patrol {
+            return;
+        }
+        for v in stuck {
+            self.map.give_up(v, tick);
+            *self.give_ups.entry(v).or_insert(0) += 1;
         }
     }
 
@@ -662,20 +755,23 @@ impl Search {
         let here = Self::position(obs);
         let at = self.grid.nearest_vertex(here);
         let coordinate = self.is_trisearch();
-        let claims = &self.claims;
         let mut purpose = Purpose::Visit;
         let mut plan = planner::choose(
             self.params.variant,
             &self.grid,
             &self.map,
+            &self.nav,
             here,
-            at,
             self.goal_rule(tick),
-            |v| coordinate && claims.claimed(v),
+            |v| coordinate && self.claims.claimed(v),
         );
+        if plan.is_none() && coordinate {
+            self.give_up_unreachable(tick);
+        }
+        let claims = &self.claims;
         if plan.is_none() && self.mission == MissionKind::Patrol {
             plan = planner::stalest(&self.map, |v| v == at || (coordinate && claims.claimed(v)))
-                .map(|target| self.plan_to(here, at, target));
+                .map(|target| self.plan_to(here, target));
         }
         self.open_work = 0;
         if plan.is_none() && self.mission != MissionKind::Patrol {
@@ -686,6 +782,7 @@ impl Search {
             let retry = |v: VertexIndex| {
                 give_ups.get(&v).copied().unwrap_or(0) >= planner::GIVE_UP_ATTEMPTS
                     || (coordinate && claims.claimed(v))
+                    || self.walled.contains(&v)
                     || self.known_blocked(v)
             };
             let rule = GoalRule {
@@ -696,8 +793,8 @@ impl Search {
                 self.params.variant,
                 &self.grid,
                 &self.map,
+                &self.nav,
                 here,
-                at,
                 rule,
                 retry,
             );
@@ -715,7 +812,7 @@ impl Search {
                     })
                     .min_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2)));
                 if let Some((_, _, v, from)) = look {
-                    plan = Some(self.plan_to(here, at, from));
+                    plan = Some(self.plan_to(here, from));
                     purpose = Purpose::Look(v);
                 }
                 self.open_work = open.len();
@@ -786,7 +883,7 @@ impl Search {
                 }
             }
             Mode::Travel {
-                plan,
+                mut plan,
                 mut next,
                 started_tick,
                 budget_ticks,
@@ -822,6 +919,9 @@ impl Search {
                 if walled {
                     self.map.give_up(target, tick);
                     self.give_ups.insert(target, planner::GIVE_UP_ATTEMPTS);
+                    if self.is_trisearch() {
+                        self.walled.insert(target);
+                    }
                     self.choose_next(obs);
                     return Command::STOP;
                 }
@@ -834,6 +934,12 @@ impl Search {
                         // so.
                         self.map.give_up(target, tick);
                         *self.give_ups.entry(target).or_insert(0) += 1;
+                        // trisearch: a retry that fails too settles it for the team (each
+                        // robot retrying every give-up made the end of a search last as
+                        // long as the search itself).
+                        if purpose == Purpose::Retry && self.is_trisearch() {
+                            self.walled.insert(target);
+                        }
                     }
                     self.choose_next(obs);
                     return Command::STOP;
@@ -842,6 +948,11 @@ impl Search {
                 if (target_point - here).norm() <= self.arrival_m {
                     self.arrive(target, obs);
                     return Command::STOP;
+                }
+                if self.is_trisearch()
+                    && (tick + u64::from(self.id)).is_multiple_of(SURVEY_ON_THE_WAY_TICKS)
+                {
+                    self.survey_on_the_way();
                 }
                 // Vertices passed on the way count as visited (trisearch).
                 if self.is_trisearch() {
@@ -856,8 +967,7 @@ impl Search {
                 }
                 let last = plan.path.len().saturating_sub(1);
                 while next < last
-                    && (self.grid.point(plan.path[next]) - here).norm()
-                        <= self.params.waypoint_tolerance_m
+                    && (plan.path[next] - here).norm() <= self.params.waypoint_tolerance_m
                 {
                     next += 1;
                 }
@@ -866,32 +976,37 @@ impl Search {
                     && (tick - started_tick).is_multiple_of(self.params.replan_ticks)
                     && tick > started_tick
                 {
-                    let remaining = self.side_m * (last - next) as f64
-                        + (self.grid.point(plan.path[next.min(last)]) - here).norm();
+                    // The way to the target again, on what the sonar has shown since (a
+                    // wall found on the way), against the nearest target now.
+                    let fresh = self.plan_to(here, target);
                     let current = self.mode.clone();
                     self.choose_next(obs);
                     let better = match &self.mode {
-                        Mode::Travel { plan: p, .. } => p.length_m + 0.5 * self.side_m < remaining,
+                        Mode::Travel { plan: p, .. } => {
+                            p.target != target && p.length_m + 0.5 * self.side_m < fresh.length_m
+                        }
                         _ => false,
                     };
-                    if !better {
-                        self.mode = current;
-                        self.my_claim = Some((target, planner::cost_dm(remaining)));
-                    }
-                    if let Mode::Travel { .. } = &self.mode
-                        && better
-                    {
+                    if better {
                         return Command::STOP;
                     }
+                    self.mode = current;
+                    self.my_claim = Some((target, planner::cost_dm(fresh.length_m)));
+                    plan.path = fresh.path;
+                    next = 0;
                 }
-                let waypoint = plan.path.get(next).copied().unwrap_or(target);
-                let final_leg = waypoint == target;
-                if let Mode::Travel { next: n, .. } = &mut self.mode {
+                let final_leg = next >= last;
+                let waypoint = plan.path.get(next).copied().unwrap_or(target_point);
+                if let Mode::Travel {
+                    next: n, plan: p, ..
+                } = &mut self.mode
+                {
                     *n = next;
+                    *p = plan;
                 }
                 motion::drive(
                     &obs.odometry,
-                    self.grid.point(waypoint),
+                    waypoint,
                     final_leg,
                     &obs.sonar,
                     &obs.neighbours,
@@ -956,6 +1071,7 @@ impl Controller for Search {
             self.limits.sonar_max_m,
             self.params.ray_memory_ticks,
             self.params.hits_per_cell,
+            (self.params.variant == Variant::Trisearch).then_some(&mut self.nav),
         );
         for r in inbox {
             if let Some(message) = Message::decode(&r.payload) {
@@ -1026,6 +1142,22 @@ impl Controller for Search {
                     anchor: self.anchor,
                     target,
                     cost_dm,
+                });
+            }
+        }
+        // The walled set: when it grew, and with the digests (a late joiner catches up).
+        if self.is_trisearch()
+            && self.phase != Phase::Consensus
+            && !self.walled.is_empty()
+            && (self.walled.len() != self.walled_sent
+                || (tick + offset).is_multiple_of(self.params.digest_ticks.max(1)))
+        {
+            self.walled_sent = self.walled.len();
+            let all: Vec<VertexIndex> = self.walled.iter().copied().collect();
+            for chunk in all.chunks(self.params.entries_per_packet.max(1)) {
+                messages.push(Message::Walled {
+                    anchor: self.anchor,
+                    vertices: chunk.to_vec(),
                 });
             }
         }

@@ -7,7 +7,10 @@ use nalgebra::{Point2, Vector2};
 use trisearch_lattice::normalize_angle;
 
 use crate::observation::{Command, NeighbourReading, OdometryPose, SonarReading};
-use crate::search::params::Params;
+use crate::search::params::{Params, Variant};
+
+/// trisearch: distance from a target within which the wall repulsion fades out.
+const FINAL_APPROACH_M: f64 = 0.6;
 
 /// The robot's own limits, from the context.
 #[derive(Debug, Clone, Copy)]
@@ -51,6 +54,15 @@ pub fn drive(
     };
     let mut force = attraction;
     let mut front_clear_m = f64::INFINITY;
+    // trisearch, last metres to a target: the walls' push fades out, so that a vertex a
+    // little closer to a wall than the influence range (corners, door jambs) can still be
+    // stood on instead of holding the robot off until ET. Map making vouched for the
+    // vertex's clearance.
+    let wall_scale = if stop_at_goal && params.variant == Variant::Trisearch {
+        (distance_m / FINAL_APPROACH_M).min(1.0)
+    } else {
+        1.0
+    };
     for s in sonar {
         if !(s.range_m.is_finite() && s.bearing_rad.is_finite()) {
             continue;
@@ -63,7 +75,7 @@ pub fn drive(
             let a = pose.heading_rad + s.bearing_rad;
             let away = -Vector2::new(a.cos(), a.sin());
             let closeness = (params.wall_influence_m - s.range_m) / params.wall_influence_m;
-            force += away * params.wall_gain * closeness * closeness * 4.0;
+            force += away * params.wall_gain * closeness * closeness * 4.0 * wall_scale;
         }
     }
     for n in neighbours {

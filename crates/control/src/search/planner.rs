@@ -2,29 +2,84 @@
 //! announced-target bookkeeping of `trisearch`.
 //!
 //! `paper`: the unvisited vertex nearest in straight line, driven to straight.
-//! `trisearch`: the unvisited vertex nearest along the map graph (breadth-first search over
-//! the known lattice edges), driven along that path, skipping vertices other robots
-//! announced with a better claim.
+//! `trisearch`: the unvisited vertex nearest along the way the robot can drive (a search
+//! over its navigation raster, [`crate::search::navigation`]), driven along that way,
+//! skipping vertices other robots announced with a better claim.
 
 use std::collections::BTreeMap;
 
 use nalgebra::Point2;
 use trisearch_lattice::{
-    Grid, TopoMap, VertexIndex, VertexRecord, VertexState, nearest_by_path,
-    nearest_by_straight_line,
+    Grid, TopoMap, VertexIndex, VertexRecord, VertexState, nearest_by_straight_line,
 };
 
 use crate::observation::RobotId;
+use crate::search::navigation::NavMap;
 use crate::search::params::Variant;
 
 /// A chosen target and the way there.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plan {
     pub target: VertexIndex,
-    /// Waypoints after the start, ending with `target`.
-    pub path: Vec<VertexIndex>,
+    /// Waypoints after the start (odometry frame), ending with the target's point.
+    pub path: Vec<Point2<f64>>,
     /// Estimated travel length, metres (the ET estimate's basis).
     pub length_m: f64,
+}
+
+impl Plan {
+    /// Straight to `target`.
+    pub fn straight(grid: &Grid, here: Point2<f64>, target: VertexIndex) -> Plan {
+        Plan {
+            target,
+            path: vec![grid.point(target)],
+            length_m: grid.distance_to_vertex_m(here, target),
+        }
+    }
+}
+
+/// How far a route may wind, as a multiple of the longest straight distance in the window,
+/// before the raster search gives up (bounds the search when nothing is reachable).
+const MAX_DETOUR_FACTOR: f64 = 6.0;
+
+/// Goals this much (in grid sides) farther than the nearest are as good as the nearest,
+/// and the one with the fewest goal neighbours among them wins.
+const TIE_SLACK_SIDES: f64 = 0.5;
+
+/// The nearest of `candidates` along the navigation raster from `here`; with `peel`, among
+/// those nearly as near, the one with the fewest candidate neighbours on the lattice.
+///
+/// Why peel: the plain nearest zig-zags between two rows of unvisited vertices and leaves
+/// single vertices behind that cost a long trip at the end; taking the vertex at the edge
+/// of the unvisited region first eats it layer by layer.
+pub fn nearest_on_raster(
+    grid: &Grid,
+    nav: &NavMap,
+    here: Point2<f64>,
+    candidates: &[VertexIndex],
+    peel: bool,
+) -> Option<Plan> {
+    let points: Vec<Point2<f64>> = candidates.iter().map(|v| grid.point(*v)).collect();
+    let farthest_m = points.iter().map(|p| (p - here).norm()).fold(0.0, f64::max);
+    let max_m = MAX_DETOUR_FACTOR * farthest_m + 20.0;
+    let route = if peel {
+        let set: std::collections::BTreeSet<VertexIndex> = candidates.iter().copied().collect();
+        let rank = |i: usize| {
+            candidates[i]
+                .neighbours()
+                .into_iter()
+                .filter(|n| set.contains(n))
+                .count() as u32
+        };
+        nav.nearest_by(here, &points, max_m, TIE_SLACK_SIDES * grid.side_m, rank)?
+    } else {
+        nav.nearest(here, &points, max_m)?
+    };
+    Some(Plan {
+        target: candidates[route.goal],
+        path: route.waypoints,
+        length_m: route.length_m,
+    })
 }
 
 /// Another robot's announced target.
@@ -86,50 +141,30 @@ pub fn cost_dm(length_m: f64) -> u32 {
     (length_m * 10.0).round().clamp(0.0, f64::from(u32::MAX)) as u32
 }
 
-/// Chooses the next target from `here` (robot position) / `at` (its nearest vertex).
+/// Chooses the next target from `here` (robot position).
 pub fn choose(
     variant: Variant,
     grid: &Grid,
     map: &TopoMap,
+    nav: &NavMap,
     here: Point2<f64>,
-    at: VertexIndex,
     rule: GoalRule,
     excluded: impl Fn(VertexIndex) -> bool,
 ) -> Option<Plan> {
     let goal = |v: VertexIndex, r: &VertexRecord| rule.accepts(r) && !excluded(v);
-    let straight = || {
-        nearest_by_straight_line(grid, map, here, goal).map(|(target, length_m)| Plan {
-            target,
-            path: vec![target],
-            length_m,
-        })
-    };
     match variant {
-        Variant::Paper => straight(),
+        Variant::Paper => nearest_by_straight_line(grid, map, here, goal)
+            .map(|(target, _)| Plan::straight(grid, here, target)),
         Variant::Trisearch => {
-            // Given-up vertices may be unreachable: never route through them (a retried
-            // one is passable as a goal).
-            let passable = |v: VertexIndex| {
-                map.get(v)
-                    .is_none_or(|r| r.state() != VertexState::GivenUp || goal(v, r))
-            };
-            match nearest_by_path(grid, map, at, passable, goal) {
-                Some(route) => {
-                    let path: Vec<VertexIndex> =
-                        route.path.into_iter().skip_while(|v| *v == at).collect();
-                    let path = if path.is_empty() {
-                        vec![route.target]
-                    } else {
-                        path
-                    };
-                    Some(Plan {
-                        target: route.target,
-                        length_m: route.length_m + (grid.point(at) - here).norm(),
-                        path,
-                    })
-                }
-                None => straight(),
+            let candidates: Vec<VertexIndex> = map
+                .iter()
+                .filter(|(v, r)| goal(*v, r))
+                .map(|(v, _)| v)
+                .collect();
+            if candidates.is_empty() {
+                return None;
             }
+            nearest_on_raster(grid, nav, here, &candidates, true)
         }
     }
 }

@@ -11,6 +11,7 @@
 //! Digest  0x33  anchor, digest:u64 LE, vertex count
 //! Intent  0x34  anchor, target i,j (zigzag), cost in decimetres
 //! Targets 0x35  n, n × target id
+//! Walled  0x36  anchor, n, n × vertex i,j (zigzag)
 //! ```
 
 use trisearch_lattice::codec::varint::{put_u64, take_u64, unzigzag, zigzag};
@@ -23,6 +24,7 @@ const KIND_MAP: u8 = 0x32;
 const KIND_DIGEST: u8 = 0x33;
 const KIND_INTENT: u8 = 0x34;
 const KIND_TARGETS: u8 = 0x35;
+const KIND_WALLED: u8 = 0x36;
 
 /// Bearings travel as i16 multiples of this (±3.2767 rad covers (−π, π]).
 const BEARING_UNIT_RAD: f64 = 1e-4;
@@ -84,6 +86,12 @@ pub enum Message {
     /// Rule (5): the ids of the targets the sender knows to be found.
     Targets {
         ids: Vec<u32>,
+    },
+    /// trisearch: vertices some robot's sonar showed a wall within the margin of (a grow-only
+    /// set, relayed like the map), so that nobody retries them.
+    Walled {
+        anchor: RobotId,
+        vertices: Vec<VertexIndex>,
     },
 }
 
@@ -183,6 +191,14 @@ impl Message {
                     put_u64(&mut out, u64::from(*id));
                 }
             }
+            Message::Walled { anchor, vertices } => {
+                out.push(KIND_WALLED);
+                put_u64(&mut out, u64::from(*anchor));
+                put_u64(&mut out, vertices.len() as u64);
+                for v in vertices {
+                    put_index(&mut out, *v);
+                }
+            }
         }
         out
     }
@@ -277,6 +293,19 @@ impl Message {
                 }
                 Message::Targets { ids }
             }
+            KIND_WALLED => {
+                let anchor = take_u32(bytes, &mut pos)?;
+                let n = take_u64(bytes, &mut pos).ok()?;
+                // Each vertex takes at least 2 bytes: bound the allocation by the input.
+                let n = usize::try_from(n)
+                    .ok()
+                    .filter(|&n| n <= (bytes.len() - pos) / 2)?;
+                let mut vertices = Vec::with_capacity(n);
+                for _ in 0..n {
+                    vertices.push(take_index(bytes, &mut pos)?);
+                }
+                Message::Walled { anchor, vertices }
+            }
             _ => return None,
         };
         (pos == bytes.len()).then_some(message)
@@ -326,6 +355,10 @@ mod tests {
                 cost_dm: 62,
             },
             Message::Targets { ids: vec![0, 2, 5] },
+            Message::Walled {
+                anchor: 1,
+                vertices: vec![VertexIndex::new(-3, 4), VertexIndex::new(70, -1)],
+            },
         ];
         for message in messages {
             let bytes = message.encode();

@@ -1,0 +1,466 @@
+//! `trisearch`'s metric navigation layer: a robot-private raster of its own sonar hits,
+//! inflated by the robot's radius and a little, on which it plans the way to the nearest
+//! unvisited vertex and checks that a vertex it saw (through a door, past a corner) can be
+//! driven to.
+//!
+//! Why: the paper moves between vertices in straight lines, and the map graph knows only
+//! lattice edges. Where doors and passages are narrower than a grid side (the Stage
+//! hospital: 1 m doors, 1.5 m side), no lattice edge passes through them, so rooms behind
+//! them are never reached. A real robot plans on what its sonar has shown; so does this
+//! one. Space never seen counts as passable (optimistic planning): a wall found on the
+//! way shows up in the raster and the next re-plan goes around it.
+//!
+//! The shared map stays the paper's topological one; this raster is never sent.
+
+use std::cmp::Reverse;
+use std::collections::{BTreeMap, BinaryHeap};
+
+use nalgebra::Point2;
+
+/// Side of a raster cell. Small enough that a 1 m door keeps a passable lane for a
+/// 0.25 m robot (the inflated jambs leave 0.4 m), large enough that a search over a
+/// 40 × 18 m floor stays within a few milliseconds.
+pub const CELL_M: f64 = 0.1;
+/// Cells per chunk side (chunks are allocated where hits land).
+const CHUNK: i32 = 32;
+/// Planning window beyond the hits, the robot and the goals.
+const WINDOW_MARGIN_M: f64 = 1.0;
+/// Cost units of a straight and a diagonal step (≈ 10 × √2).
+const STEP: u32 = 10;
+const DIAGONAL: u32 = 14;
+
+type Cell = (i32, i32);
+
+fn cell_of(p: Point2<f64>) -> Cell {
+    let c = |x: f64| (x / CELL_M).floor().clamp(-1e8, 1e8) as i32;
+    (c(p.x), c(p.y))
+}
+
+fn centre(c: Cell) -> Point2<f64> {
+    Point2::new(
+        (f64::from(c.0) + 0.5) * CELL_M,
+        (f64::from(c.1) + 0.5) * CELL_M,
+    )
+}
+
+/// The inflated hit raster: per cell, how many recorded hits lie within the inflation
+/// radius of its centre.
+#[derive(Debug, Clone)]
+pub struct NavMap {
+    inflate_m: f64,
+    chunks: BTreeMap<Cell, Box<[u16]>>,
+    /// Bounding box of the cells ever stamped.
+    bounds: Option<(Cell, Cell)>,
+}
+
+/// A way to a goal: waypoints after the start (the last one the goal itself) and the
+/// length driven along them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Route {
+    pub goal: usize,
+    pub waypoints: Vec<Point2<f64>>,
+    pub length_m: f64,
+}
+
+impl NavMap {
+    /// A raster whose hits block every cell centre closer than `inflate_m`.
+    pub fn new(inflate_m: f64) -> NavMap {
+        NavMap {
+            inflate_m: inflate_m.max(0.0),
+            chunks: BTreeMap::new(),
+            bounds: None,
+        }
+    }
+
+    /// Adds (`delta` = 1) or removes (`delta` = -1) one hit.
+    pub fn stamp(&mut self, hit: Point2<f64>, delta: i32) {
+        if !(hit.x.is_finite() && hit.y.is_finite()) {
+            return;
+        }
+        let reach = (self.inflate_m / CELL_M).ceil() as i32 + 1;
+        let c = cell_of(hit);
+        for dx in -reach..=reach {
+            for dy in -reach..=reach {
+                let cell = (c.0 + dx, c.1 + dy);
+                if (centre(cell) - hit).norm() > self.inflate_m {
+                    continue;
+                }
+                let key = (cell.0.div_euclid(CHUNK), cell.1.div_euclid(CHUNK));
+                let chunk = self
+                    .chunks
+                    .entry(key)
+                    .or_insert_with(|| vec![0u16; (CHUNK * CHUNK) as usize].into_boxed_slice());
+                let k = (cell.1.rem_euclid(CHUNK) * CHUNK + cell.0.rem_euclid(CHUNK)) as usize;
+                chunk[k] = if delta >= 0 {
+                    chunk[k].saturating_add(1)
+                } else {
+                    chunk[k].saturating_sub(1)
+                };
+                self.bounds = Some(match self.bounds {
+                    None => (cell, cell),
+                    Some((lo, hi)) => (
+                        (lo.0.min(cell.0), lo.1.min(cell.1)),
+                        (hi.0.max(cell.0), hi.1.max(cell.1)),
+                    ),
+                });
+            }
+        }
+    }
+
+    fn blocked_cell(&self, cell: Cell) -> bool {
+        let key = (cell.0.div_euclid(CHUNK), cell.1.div_euclid(CHUNK));
+        self.chunks.get(&key).is_some_and(|chunk| {
+            chunk[(cell.1.rem_euclid(CHUNK) * CHUNK + cell.0.rem_euclid(CHUNK)) as usize] > 0
+        })
+    }
+
+    /// Whether a hit lies within the inflation radius of `p` (to a cell).
+    pub fn blocked(&self, p: Point2<f64>) -> bool {
+        self.blocked_cell(cell_of(p))
+    }
+
+    /// The nearest of `goals` along the raster from `start`, and the way there; None when
+    /// none is reachable within `max_length_m`.
+    pub fn nearest(
+        &self,
+        start: Point2<f64>,
+        goals: &[Point2<f64>],
+        max_length_m: f64,
+    ) -> Option<Route> {
+        self.nearest_by(start, goals, max_length_m, 0.0, |_| 0)
+    }
+
+    /// Among the goals at most `slack_m` farther along the raster than the nearest, the one
+    /// with the lowest `rank` (then the nearer, then the lower index), and the way there.
+    pub fn nearest_by(
+        &self,
+        start: Point2<f64>,
+        goals: &[Point2<f64>],
+        max_length_m: f64,
+        slack_m: f64,
+        rank: impl Fn(usize) -> u32,
+    ) -> Option<Route> {
+        let mut search = Search::new(self, start, goals, max_length_m);
+        let reached = search.run(max_length_m, Some(slack_m));
+        let &(goal, end) = reached
+            .iter()
+            .min_by_key(|(g, k)| (rank(*g), search.cost[*k], *g))?;
+        let length_m = f64::from(search.cost[end]) / f64::from(STEP) * CELL_M;
+        let mut waypoints = search.smoothed(end);
+        waypoints.push(goals[goal]);
+        Some(Route {
+            goal,
+            waypoints,
+            length_m: length_m.max((goals[goal] - start).norm()),
+        })
+    }
+
+    /// For every goal, whether it is reachable from `start` within `max_length_m`.
+    pub fn reachable(
+        &self,
+        start: Point2<f64>,
+        goals: &[Point2<f64>],
+        max_length_m: f64,
+    ) -> Vec<bool> {
+        let mut search = Search::new(self, start, goals, max_length_m);
+        let mut reached = vec![false; goals.len()];
+        for (goal, _) in search.run(max_length_m, None) {
+            reached[goal] = true;
+        }
+        reached
+    }
+}
+
+/// One Dijkstra search over a dense window of the raster.
+struct Search {
+    lo: Cell,
+    width: i32,
+    height: i32,
+    blocked: Vec<bool>,
+    cost: Vec<u32>,
+    parent: Vec<u32>,
+    start: usize,
+    start_point: Point2<f64>,
+    /// Goal indices by window cell.
+    goal_at: BTreeMap<usize, Vec<usize>>,
+}
+
+impl Search {
+    /// The window: the hits, the start and the goals, plus a margin, but no farther from
+    /// the start than the search may go.
+    fn new(nav: &NavMap, start: Point2<f64>, goals: &[Point2<f64>], max_length_m: f64) -> Search {
+        let margin = (WINDOW_MARGIN_M / CELL_M).ceil() as i32;
+        let s = cell_of(start);
+        let (mut lo, mut hi) = nav.bounds.unwrap_or((s, s));
+        for p in goals.iter().copied().chain(std::iter::once(start)) {
+            let c = cell_of(p);
+            lo = (lo.0.min(c.0), lo.1.min(c.1));
+            hi = (hi.0.max(c.0), hi.1.max(c.1));
+        }
+        let reach = (max_length_m / CELL_M).ceil().min(1e6) as i32 + 1;
+        let lo = (
+            (lo.0 - margin).max(s.0 - reach),
+            (lo.1 - margin).max(s.1 - reach),
+        );
+        let hi = (
+            (hi.0 + margin).min(s.0 + reach),
+            (hi.1 + margin).min(s.1 + reach),
+        );
+        let width = hi.0 - lo.0 + 1;
+        let height = hi.1 - lo.1 + 1;
+        let n = (width as usize) * (height as usize);
+        let mut blocked = vec![false; n];
+        // Chunk by chunk: cells outside every chunk were never stamped.
+        let (k_lo, k_hi) = (
+            (lo.0.div_euclid(CHUNK), lo.1.div_euclid(CHUNK)),
+            (hi.0.div_euclid(CHUNK), hi.1.div_euclid(CHUNK)),
+        );
+        for kx in k_lo.0..=k_hi.0 {
+            for (key, chunk) in nav.chunks.range((kx, k_lo.1)..=(kx, k_hi.1)) {
+                let (x0, y0) = (key.0 * CHUNK, key.1 * CHUNK);
+                for cy in y0.max(lo.1)..(y0 + CHUNK).min(hi.1 + 1) {
+                    for cx in x0.max(lo.0)..(x0 + CHUNK).min(hi.0 + 1) {
+                        if chunk[((cy - y0) * CHUNK + (cx - x0)) as usize] > 0 {
+                            blocked[((cy - lo.1) * width + (cx - lo.0)) as usize] = true;
+                        }
+                    }
+                }
+            }
+        }
+        // A robot may stand closer to a wall than the inflation (pushed by another robot,
+        // or a corner): the blocked cells right around it are passable so that it can
+        // leave.
+        let escape = (nav.inflate_m / CELL_M).ceil() as i32 + 1;
+        for dy in -escape..=escape {
+            for dx in -escape..=escape {
+                let (x, y) = (s.0 + dx - lo.0, s.1 + dy - lo.1);
+                if (0..width).contains(&x) && (0..height).contains(&y) {
+                    blocked[(y * width + x) as usize] = false;
+                }
+            }
+        }
+        let mut goal_at: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
+        for (i, g) in goals.iter().enumerate() {
+            let (x, y) = (cell_of(*g).0 - lo.0, cell_of(*g).1 - lo.1);
+            if (0..width).contains(&x) && (0..height).contains(&y) {
+                goal_at.entry((y * width + x) as usize).or_default().push(i);
+            }
+        }
+        let start_k = ((s.1 - lo.1) * width + (s.0 - lo.0)) as usize;
+        Search {
+            lo,
+            width,
+            height,
+            blocked,
+            cost: vec![u32::MAX; n],
+            parent: vec![u32::MAX; n],
+            start: start_k,
+            start_point: start,
+            goal_at,
+        }
+    }
+
+    fn xy(&self, k: usize) -> (i32, i32) {
+        ((k as i32) % self.width, (k as i32) / self.width)
+    }
+
+    fn free(&self, x: i32, y: i32) -> bool {
+        (0..self.width).contains(&x)
+            && (0..self.height).contains(&y)
+            && !self.blocked[(y * self.width + x) as usize]
+    }
+
+    /// Dijkstra from the start; returns the goals reached (goal index, window cell), in
+    /// order of cost; with `slack_m`, only those within that much of the first.
+    fn run(&mut self, max_length_m: f64, slack_m: Option<f64>) -> Vec<(usize, usize)> {
+        let to_cost = |m: f64| (m / CELL_M * f64::from(STEP)).min(f64::from(u32::MAX - 1)) as u32;
+        let mut max_cost = to_cost(max_length_m);
+        let mut reached = Vec::new();
+        let mut heap = BinaryHeap::new();
+        self.cost[self.start] = 0;
+        heap.push(Reverse((0u32, self.start)));
+        while let Some(Reverse((c, k))) = heap.pop() {
+            if c > self.cost[k] {
+                continue;
+            }
+            if c > max_cost {
+                break;
+            }
+            if let Some(goals) = self.goal_at.get(&k) {
+                if let Some(slack_m) = slack_m
+                    && reached.is_empty()
+                {
+                    max_cost = max_cost.min(c.saturating_add(to_cost(slack_m)));
+                }
+                for g in goals {
+                    reached.push((*g, k));
+                }
+            }
+            let (x, y) = self.xy(k);
+            for (dx, dy) in [
+                (1, 0),
+                (-1, 0),
+                (0, 1),
+                (0, -1),
+                (1, 1),
+                (1, -1),
+                (-1, 1),
+                (-1, -1),
+            ] {
+                let (nx, ny) = (x + dx, y + dy);
+                if !self.free(nx, ny) {
+                    continue;
+                }
+                let diagonal = dx != 0 && dy != 0;
+                // No corner cutting: a diagonal step needs both side cells free.
+                if diagonal && !(self.free(x + dx, y) && self.free(x, y + dy)) {
+                    continue;
+                }
+                let nc = c + if diagonal { DIAGONAL } else { STEP };
+                let nk = (ny * self.width + nx) as usize;
+                if nc <= max_cost && nc < self.cost[nk] {
+                    self.cost[nk] = nc;
+                    self.parent[nk] = k as u32;
+                    heap.push(Reverse((nc, nk)));
+                }
+            }
+        }
+        reached
+    }
+
+    fn point(&self, k: usize) -> Point2<f64> {
+        let (x, y) = self.xy(k);
+        centre((self.lo.0 + x, self.lo.1 + y))
+    }
+
+    /// Whether the straight segment between two points crosses only free cells.
+    fn line_free(&self, a: Point2<f64>, b: Point2<f64>) -> bool {
+        let steps = ((b - a).norm() / (0.5 * CELL_M)).ceil().max(1.0) as i32;
+        (0..=steps).all(|i| {
+            let p = a + (b - a) * (f64::from(i) / f64::from(steps));
+            let c = cell_of(p);
+            self.free(c.0 - self.lo.0, c.1 - self.lo.1)
+        })
+    }
+
+    /// The cell chain to `end`, pulled taut into straight legs (waypoints after the start,
+    /// without the goal point itself).
+    fn smoothed(&self, end: usize) -> Vec<Point2<f64>> {
+        let mut chain = vec![end];
+        let mut k = end;
+        while k != self.start && self.parent[k] != u32::MAX {
+            k = self.parent[k] as usize;
+            chain.push(k);
+        }
+        chain.reverse();
+        let mut waypoints = Vec::new();
+        let mut from = self.start_point;
+        let mut i = 1;
+        while i < chain.len() {
+            // Walk on while the straight leg from `from` stays free.
+            let mut j = i;
+            while j + 1 < chain.len() && self.line_free(from, self.point(chain[j + 1])) {
+                j += 1;
+            }
+            if j + 1 == chain.len() {
+                break;
+            }
+            let p = self.point(chain[j]);
+            waypoints.push(p);
+            from = p;
+            i = j + 1;
+        }
+        waypoints
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A wall along x = 5 from y = -20 to 20 with a door of half-width `door_half_m`
+    /// around y = 0 (long enough that going round its ends never pays).
+    fn wall_with_door(door_half_m: f64) -> NavMap {
+        let mut nav = NavMap::new(0.3);
+        let mut y: f64 = -20.0;
+        while y <= 20.0 {
+            if y.abs() > door_half_m {
+                nav.stamp(Point2::new(5.0, y), 1);
+            }
+            y += 0.05;
+        }
+        nav
+    }
+
+    #[test]
+    fn a_route_goes_through_a_door_not_through_the_wall() {
+        let nav = wall_with_door(0.5);
+        let start = Point2::new(3.0, 3.0);
+        let goal = Point2::new(7.0, 3.0);
+        let route = nav.nearest(start, &[goal], 50.0).expect("reachable");
+        assert_eq!(route.goal, 0);
+        assert_eq!(route.waypoints.last(), Some(&goal));
+        // Straight would be 4 m; through the door it is about 2 × √(2² + 3²) ≈ 7.2 m.
+        assert!(
+            route.length_m > 6.5 && route.length_m < 8.5,
+            "{}",
+            route.length_m
+        );
+        // Some waypoint lies in the doorway, and every leg keeps clear of the wall.
+        assert!(
+            route
+                .waypoints
+                .iter()
+                .any(|p| (p.x - 5.0).abs() < 0.6 && p.y.abs() < 0.5),
+            "{:?}",
+            route.waypoints
+        );
+    }
+
+    #[test]
+    fn a_door_narrower_than_the_robot_blocks() {
+        let nav = wall_with_door(0.25);
+        let reach = nav.reachable(Point2::new(3.0, 0.0), &[Point2::new(7.0, 0.0)], 12.0);
+        assert_eq!(reach, vec![false]);
+    }
+
+    #[test]
+    fn removing_hits_reopens_the_cells() {
+        let mut nav = NavMap::new(0.3);
+        let hit = Point2::new(1.0, 1.0);
+        nav.stamp(hit, 1);
+        nav.stamp(hit, 1);
+        assert!(nav.blocked(Point2::new(1.2, 1.0)));
+        assert!(!nav.blocked(Point2::new(1.45, 1.0)));
+        nav.stamp(hit, -1);
+        assert!(nav.blocked(hit));
+        nav.stamp(hit, -1);
+        assert!(!nav.blocked(hit));
+    }
+
+    #[test]
+    fn nearest_picks_the_shorter_way_not_the_closer_point() {
+        let nav = wall_with_door(0.5);
+        let start = Point2::new(4.0, 4.0);
+        // Behind the wall, 2 m away in a straight line, but 9+ m around; the other goal is
+        // 4 m away on this side.
+        let behind = Point2::new(6.0, 4.0);
+        let same_side = Point2::new(0.0, 4.0);
+        let route = nav
+            .nearest(start, &[behind, same_side], 50.0)
+            .expect("reachable");
+        assert_eq!(route.goal, 1);
+        assert_eq!(route.waypoints, vec![same_side]);
+    }
+
+    #[test]
+    fn the_length_bound_is_respected() {
+        let nav = NavMap::new(0.3);
+        let reach = nav.reachable(
+            Point2::origin(),
+            &[Point2::new(2.0, 0.0), Point2::new(6.0, 0.0)],
+            4.0,
+        );
+        assert_eq!(reach, vec![true, false]);
+    }
+}
