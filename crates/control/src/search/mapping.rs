@@ -47,10 +47,12 @@ pub enum Verdict {
     Free,
     Blocked,
     Unknown,
-    /// Clear and seen empty, but the straight segment to it passes too close to a hit (a
-    /// door jamb, a corner): `paper` counts it blocked, `trisearch` looks for a way round
-    /// on its raster.
-    Occluded,
+    /// Clear of hits, but the straight segment to it passes too close to one (a door jamb,
+    /// a corner); `seen`: a ray showed it empty. `paper` counts it blocked, `trisearch`
+    /// looks for a way round on its raster.
+    Occluded {
+        seen: bool,
+    },
 }
 
 /// Rays and hits.
@@ -190,10 +192,7 @@ impl Mapper {
         });
         match (evidenced, occluded) {
             (true, false) => Verdict::Free,
-            (true, true) => Verdict::Occluded,
-            // Nothing seen there, and no straight way: as good as blocked from here (it
-            // gets its chance from another vertex).
-            (false, true) => Verdict::Blocked,
+            (seen, true) => Verdict::Occluded { seen },
             (false, false) => Verdict::Unknown,
         }
     }

@@ -53,6 +53,14 @@ const SCAN_MAX_TICKS: u64 = 40;
 /// trisearch: a vertex seen from here is mapped when the way to it is at most this many
 /// times the detection radius.
 const REACH_DETOUR_FACTOR: f64 = 2.0;
+/// trisearch, stage 2: frame samples a neighbour needs before the own grid aligns to its,
+/// and the fraction of the gap closed per beacon.
+const ALIGN_MIN_SAMPLES: u32 = 20;
+const ALIGN_WEIGHT: f64 = 0.1;
+/// trisearch: ticks a robot stands still aligning after adopting another lattice (its
+/// frame estimate of the neighbour had only a few samples: the grid can be a degree or two
+/// off, and visits made meanwhile would be off by as much as half a metre).
+const ALIGN_SETTLE_TICKS: u64 = 200;
 /// trisearch: ticks between map makings while driving.
 const SURVEY_ON_THE_WAY_TICKS: u64 = 5;
 /// A target is left at once when a hit is this much closer than the margin to it.
@@ -107,6 +115,9 @@ pub struct Search {
     phase: Phase,
     consensus_done_tick: Option<u64>,
     grid: Grid,
+    /// trisearch: after adopting another lattice the robot stands still until this tick,
+    /// aligning its grid, before it visits anything.
+    settle_until_tick: u64,
     anchor: RobotId,
     /// Stage 1: the leader whose grid picks the representatives of rule (1).
     leadership: Leadership,
@@ -174,6 +185,7 @@ impl Search {
             params,
             phase: Phase::Consensus,
             consensus_done_tick: None,
+            settle_until_tick: 0,
             // Stage 1 starts from q = own position, θ = own heading (both 0 in odometry).
             grid: Grid::new(Point2::origin(), 0.0, side_m),
             anchor: context.id,
@@ -189,7 +201,7 @@ impl Search {
             history: History::default(),
             neighbours: Neighbours::default(),
             mapper: Mapper::default(),
-            nav: NavMap::new(context.radius_m + mapping::EDGE_MARGIN_EXTRA_M),
+            nav: NavMap::new(context.radius_m),
             map: TopoMap::new(),
             sharer: Sharer::default(),
             claims: Claims::default(),
@@ -259,6 +271,12 @@ impl Search {
                 if self.phase != Phase::Consensus && beacon.anchor < self.anchor {
                     self.maybe_adopt(from, tick);
                 }
+                if self.is_trisearch()
+                    && self.phase != Phase::Consensus
+                    && beacon.anchor == self.anchor
+                {
+                    self.align_to(from);
+                }
             }
             Message::Map { anchor, entries } => {
                 if anchor == self.anchor && self.phase != Phase::Consensus {
@@ -309,6 +327,12 @@ impl Search {
             return;
         }
         let n = n.clone();
+        // How far the neighbour's lattice is from the own one near the robot (before the
+        // own one is re-expressed).
+        let theirs = n.grid_in_my_frame();
+        let angle_gap_rad = lattice_angle_difference(theirs.angle_rad, self.grid.angle_rad);
+        let near = self.grid.nearest_point(self.here);
+        let origin_gap_m = (theirs.nearest_point(near) - near).norm();
         let adoption = naming::adopt(
             &mut self.grid,
             &mut self.map,
@@ -330,10 +354,48 @@ impl Search {
         };
         self.walled_sent = 0;
         // Names changed: plan afresh from the vertex the robot is nearest to.
+        let far = adoption == naming::Adoption::NewLattice
+            || angle_gap_rad > self.params.agree_tol_rad / 3.0
+            || origin_gap_m > self.params.agree_tol_m * 2.0;
+        if self.is_trisearch() && far {
+            self.settle_until_tick = tick + ALIGN_SETTLE_TICKS;
+        }
         self.mode = match adoption {
             naming::Adoption::Renamed(_) => Mode::Idle { since_tick: tick },
             naming::Adoption::NewLattice => self.scan_mode_at_nearest(tick),
         };
+    }
+
+    /// trisearch, stage 2: nudges the own grid towards that of a lower-id neighbour on the
+    /// same naming. A robot that finished stage 1 late or alone and adopted a lattice from a
+    /// few frame samples starts off by up to a degree or two (half a metre at 20 m); the
+    /// running frame estimate keeps improving, and so does the grid. Like the naming, the
+    /// alignment flows from the lowest id, whose grid never moves (nor do the earlier visits
+    /// measured against it).
+    fn align_to(&mut self, from: RobotId) {
+        let Some(n) = self.neighbours.by_id.get(&from) else {
+            return;
+        };
+        if !n.settled || n.samples < ALIGN_MIN_SAMPLES || from >= self.id {
+            return;
+        }
+        let theirs = consensus::grid_from_named_origin(&n.grid_in_my_frame(), n.origin_name);
+        let near = self.grid.nearest_vertex(self.here);
+        let gap = theirs.point(near) - self.grid.point(near);
+        let turn_rad = trisearch_lattice::normalize_angle(theirs.angle_rad - self.grid.angle_rad);
+        if gap.norm() > self.params.naming_tol_m || turn_rad.abs() > self.params.naming_tol_rad {
+            return;
+        }
+        // Rotate by a fraction of the angle gap, then place the vertex nearest the robot a
+        // fraction of the way towards where the neighbour has it.
+        let goal = self.grid.point(near) + gap * ALIGN_WEIGHT;
+        let rotated = Grid::new(
+            self.grid.origin,
+            self.grid.angle_rad + turn_rad * ALIGN_WEIGHT,
+            self.side_m,
+        );
+        let shift = goal - rotated.point(near);
+        self.grid = Grid::new(rotated.origin + shift, rotated.angle_rad, self.side_m);
     }
 
     fn position(obs: &Observation) -> Point2<f64> {
@@ -672,18 +734,23 @@ impl Search {
         }
     }
 
-    /// Occluded candidates (seen empty, no straight way): `paper` counts them blocked;
-    /// `trisearch` maps those its raster has a way to within a few sides (through a door,
-    /// round a corner).
+    /// Occluded candidates (no straight way): `paper` counts them blocked; `trisearch` maps
+    /// those a ray showed empty when its raster has a way to them within a few sides
+    /// (through a door, round a corner). An unseen one is blocked from here either way:
+    /// keeping it for a look sent robots back again and again to the vertices just
+    /// outside the walls (measured: the hospital's 15-robot runs at 100 % fell from 7 to 3
+    /// in 10).
     fn settle_occluded(&self, verdicts: &mut [(VertexIndex, Verdict)]) {
         let new: Vec<usize> = verdicts
             .iter()
             .enumerate()
-            .filter(|(_, (v, verdict))| *verdict == Verdict::Occluded && !self.map.contains(*v))
-            .map(|(i, _)| i)
+            .filter_map(|(i, (v, verdict))| match verdict {
+                Verdict::Occluded { seen: true } if !self.map.contains(*v) => Some(i),
+                _ => None,
+            })
             .collect();
         for (_, verdict) in verdicts.iter_mut() {
-            if *verdict == Verdict::Occluded {
+            if matches!(verdict, Verdict::Occluded { .. }) {
                 *verdict = Verdict::Blocked;
             }
         }
@@ -840,6 +907,9 @@ impl Search {
 
     fn search_step(&mut self, obs: &Observation) -> Command {
         let tick = obs.tick;
+        if tick < self.settle_until_tick {
+            return Command::STOP;
+        }
         let here = Self::position(obs);
         self.claims.expire(tick, self.params.intent_ttl_ticks);
         match self.mode.clone() {

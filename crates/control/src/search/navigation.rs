@@ -243,7 +243,11 @@ impl Search {
         for (i, g) in goals.iter().enumerate() {
             let (x, y) = (cell_of(*g).0 - lo.0, cell_of(*g).1 - lo.1);
             if (0..width).contains(&x) && (0..height).contains(&y) {
-                goal_at.entry((y * width + x) as usize).or_default().push(i);
+                let k = (y * width + x) as usize;
+                goal_at.entry(k).or_default().push(i);
+                // Map making vouched for a goal vertex's clearance with the full margin;
+                // hits smeared by odometry drift must not wall it in.
+                blocked[k] = false;
             }
         }
         let start_k = ((s.1 - lo.1) * width + (s.0 - lo.0)) as usize;
