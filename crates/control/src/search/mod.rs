@@ -381,21 +381,16 @@ impl Search {
         }
         let theirs = consensus::grid_from_named_origin(&n.grid_in_my_frame(), n.origin_name);
         let near = self.grid.nearest_vertex(self.here);
-        let gap = theirs.point(near) - self.grid.point(near);
-        let turn_rad = trisearch_lattice::normalize_angle(theirs.angle_rad - self.grid.angle_rad);
-        if gap.norm() > self.params.naming_tol_m || turn_rad.abs() > self.params.naming_tol_rad {
-            return;
+        if let Some(aligned) = naming::aligned_towards(
+            &self.grid,
+            &theirs,
+            near,
+            ALIGN_WEIGHT,
+            self.params.naming_tol_m,
+            self.params.naming_tol_rad,
+        ) {
+            self.grid = aligned;
         }
-        // Rotate by a fraction of the angle gap, then place the vertex nearest the robot a
-        // fraction of the way towards where the neighbour has it.
-        let goal = self.grid.point(near) + gap * ALIGN_WEIGHT;
-        let rotated = Grid::new(
-            self.grid.origin,
-            self.grid.angle_rad + turn_rad * ALIGN_WEIGHT,
-            self.side_m,
-        );
-        let shift = goal - rotated.point(near);
-        self.grid = Grid::new(rotated.origin + shift, rotated.angle_rad, self.side_m);
     }
 
     fn position(obs: &Observation) -> Point2<f64> {

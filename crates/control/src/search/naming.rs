@@ -8,7 +8,7 @@
 //! different one (a robot that finished stage 1 alone), the robot adopts that lattice and
 //! starts its map afresh: its old vertex names mean nothing on the new lattice.
 
-use trisearch_lattice::{Grid, IndexMap, TopoMap, VertexIndex};
+use trisearch_lattice::{Grid, IndexMap, TopoMap, VertexIndex, normalize_angle};
 
 use crate::search::consensus::{Neighbour, grid_from_named_origin};
 
@@ -48,10 +48,78 @@ pub fn adopt(
     }
 }
 
+/// `mine` moved a fraction `weight` of the way towards `theirs`, a grid with the same names:
+/// the angle by that fraction of the angle gap, and vertex `near` (the one by the robot)
+/// by that fraction of the gap between the two grids' positions of it. None when the grids
+/// are farther apart than `tol_m` at `near` or `tol_rad` in angle (not the same naming).
+pub fn aligned_towards(
+    mine: &Grid,
+    theirs: &Grid,
+    near: VertexIndex,
+    weight: f64,
+    tol_m: f64,
+    tol_rad: f64,
+) -> Option<Grid> {
+    let gap = theirs.point(near) - mine.point(near);
+    let turn_rad = normalize_angle(theirs.angle_rad - mine.angle_rad);
+    if gap.norm() > tol_m || turn_rad.abs() > tol_rad {
+        return None;
+    }
+    let goal = mine.point(near) + gap * weight;
+    let rotated = Grid::new(mine.origin, mine.angle_rad + turn_rad * weight, mine.side_m);
+    let shift = goal - rotated.point(near);
+    Some(Grid::new(
+        rotated.origin + shift,
+        rotated.angle_rad,
+        mine.side_m,
+    ))
+}
+
 /// A vertex name under the renaming (for the current target and path).
 pub fn rename(adoption: &Adoption, idx: VertexIndex) -> Option<VertexIndex> {
     match adoption {
         Adoption::Renamed(map) => Some(map.apply(idx)),
         Adoption::NewLattice => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Point2;
+
+    #[test]
+    fn alignment_closes_a_fraction_of_the_gap_and_keeps_the_names() {
+        let theirs = Grid::new(Point2::new(0.0, 0.0), 0.2, 2.0);
+        let mine = Grid::new(Point2::new(0.3, -0.1), 0.2 + 1.5f64.to_radians(), 2.0);
+        let near = VertexIndex::new(6, 3);
+        let mut grid = mine;
+        let mut gaps = Vec::new();
+        for _ in 0..40 {
+            grid = aligned_towards(&grid, &theirs, near, 0.1, 0.4, 6f64.to_radians())
+                .expect("same naming");
+            gaps.push((theirs.point(near) - grid.point(near)).norm());
+        }
+        // 0.9^40 ≈ 1.5 % of the gap is left, at the vertex and in angle, and the gap
+        // shrinks every step.
+        assert!(gaps.windows(2).all(|w| w[1] < w[0]), "{gaps:?}");
+        let start_gap = (theirs.point(near) - mine.point(near)).norm();
+        assert!(gaps[39] < 0.02 * start_gap, "{gaps:?}");
+        assert!((grid.angle_rad - theirs.angle_rad).abs() < 0.02 * 1.5f64.to_radians());
+        // A point near `near` still names the same vertex in both grids.
+        assert_eq!(grid.nearest_vertex(theirs.point(near)), near);
+    }
+
+    #[test]
+    fn grids_too_far_apart_are_not_aligned() {
+        let theirs = Grid::new(Point2::new(0.0, 0.0), 0.0, 2.0);
+        let near = VertexIndex::new(1, 1);
+        let shifted = Grid::new(Point2::new(0.5, 0.0), 0.0, 2.0);
+        assert_eq!(
+            aligned_towards(&shifted, &theirs, near, 0.1, 0.4, 0.1),
+            None
+        );
+        let turned = Grid::new(Point2::new(0.0, 0.0), 0.2, 2.0);
+        assert_eq!(aligned_towards(&turned, &theirs, near, 0.1, 0.4, 0.1), None);
     }
 }
