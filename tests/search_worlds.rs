@@ -12,10 +12,10 @@ use serde_json::Value;
 const ALGORITHMS: [&str; 2] = ["trisearch", "paper"];
 
 /// Ground-truth vertex coverage every explore run must reach here. The goal of issue 5 is
-/// 100 %, and most runs get there; a few runs in a hundred still miss one to a few vertices
-/// (vertices in the hospital's rooms, a robot whose grid sits half a metre off). The
-/// end-to-end tests hold every run to this floor; docs/results.md records the exact
-/// figures of the 10-seed sweeps, misses included.
+/// 100 %, and most runs get there (trisearch: 145 of 150 on paper-528, 24 of 30 in the
+/// hospital); the rest miss one to a few vertices (a visit half a metre off after drift, a
+/// corner given up after ET). The end-to-end tests hold every run to this floor;
+/// docs/results.md records the exact figures of the 10-seed sweeps, misses included.
 const MIN_VERTEX_COVERAGE: f64 = 0.94;
 
 /// Worlds whose doors are narrower than a grid side: no lattice edge passes through them,
