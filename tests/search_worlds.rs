@@ -244,3 +244,47 @@ fn a_team_split_beyond_range_reports_several_grids_and_ends() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Two 8 m × 8 m rooms joined by a 1 m door, grid side 1.5 m: no lattice edge needs to
+/// pass through the door, and both robots start in the left room.
+fn two_rooms_world(dir: &Path) -> PathBuf {
+    let world = serde_json::json!({
+        "name": "two-rooms-door",
+        "description": "two rooms joined by a 1 m door, grid side 1.5 m",
+        "region": [[0, 0], [16, 0], [16, 8], [0, 8]],
+        "obstacles": [
+            {"polygon": [[7.9, 0], [8.1, 0], [8.1, 3.5], [7.9, 3.5]]},
+            {"polygon": [[7.9, 4.5], [8.1, 4.5], [8.1, 8], [7.9, 8]]}
+        ],
+        "robots": {"poses": [[2, 2, 0], [3, 5, 90]]},
+        "mission": "explore",
+        "grid_side_m": 1.5,
+        "comm_range_m": 10.0,
+        "time_limit_s": 1800
+    });
+    let path = dir.join("two-rooms-door.json");
+    std::fs::write(&path, world.to_string()).unwrap_or_else(|e| panic!("{e}"));
+    path
+}
+
+#[test]
+fn trisearch_covers_a_room_behind_a_door_narrower_than_a_grid_side() {
+    let dir = std::env::temp_dir().join(format!("trisearch-door-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
+    let world = two_rooms_world(&dir);
+    for seed in 1..=5 {
+        let seed_text = seed.to_string();
+        let summary = run_json(&world, &["--seed", &seed_text]);
+        let context = format!("seed {seed}: {summary}");
+        // The left room alone holds about 25 vertices with the ground truth's clearance;
+        // the set must include the right room's.
+        assert!(summary["vertices_total"].as_u64() >= Some(40), "{context}");
+        assert_eq!(summary["outcome"], "complete", "{context}");
+        assert_eq!(
+            summary["vertex_coverage"].as_f64(),
+            Some(1.0),
+            "every vertex of both rooms: {context}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
