@@ -216,7 +216,13 @@ fn split_team_world(dir: &Path) -> PathBuf {
         "time_limit_s": 600,
         "seed": 3
     });
-    let path = dir.join("split-corridor.json");
+    write_world(dir, &world)
+}
+
+/// Writes a world made in code to `dir`/<its name>.json.
+fn write_world(dir: &Path, world: &Value) -> PathBuf {
+    let name = world["name"].as_str().unwrap_or("world");
+    let path = dir.join(format!("{name}.json"));
     std::fs::write(&path, world.to_string()).unwrap_or_else(|e| panic!("{e}"));
     path
 }
@@ -262,9 +268,7 @@ fn two_rooms_world(dir: &Path) -> PathBuf {
         "comm_range_m": 10.0,
         "time_limit_s": 1800
     });
-    let path = dir.join("two-rooms-door.json");
-    std::fs::write(&path, world.to_string()).unwrap_or_else(|e| panic!("{e}"));
-    path
+    write_world(dir, &world)
 }
 
 #[test]
