@@ -796,6 +796,10 @@ impl Search {
     /// claimed are given up (and the give-up shared), so that the robot can finish and a
     /// robot that can reach them retries them at the end.
     fn give_up_unreachable(&mut self, tick: u64) {
+        // Patrol never gives up: a due vertex out of reach now is due again later.
+        if self.mission == MissionKind::Patrol {
+            return;
+        }
         let rule = self.goal_rule(tick);
         let stuck: Vec<VertexIndex> = self
             .map
@@ -803,9 +807,6 @@ impl Search {
             .filter(|(v, r)| rule.accepts(r) && !self.claims.claimed(*v))
             .map(|(v, _)| v)
             .collect();
-        if self.mission == MissionKind::Patrol {
-            return;
-        }
         for v in stuck {
             self.map.give_up(v, tick);
             *self.give_ups.entry(v).or_insert(0) += 1;
