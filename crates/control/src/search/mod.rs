@@ -521,9 +521,16 @@ impl Search {
                 self.off_vertex_since_tick = Some(tick);
             }
         }
+        // trisearch: a robot that took a settled neighbour's grid has nothing left to agree
+        // on; if it has not reached a vertex within the patience (its start in a wall
+        // corner), stage 2's planner gets it to one. Measured on paper-528, 10 robots,
+        // seed 8: one robot spun in a corner for 173 s, and the team ended on two grids.
+        let settled_elsewhere =
+            self.is_trisearch() && adopted_from.is_some() && self.stage1_goal_rank >= 1;
         if ready
             && !on_vertex
-            && elapsed_s >= STAGE1_HARD_CAP_FACTOR * self.params.consensus_timeout_s
+            && (settled_elsewhere
+                || elapsed_s >= STAGE1_HARD_CAP_FACTOR * self.params.consensus_timeout_s)
         {
             // Still no vertex reached long after the cap (a robot boxed in by walls or
             // robots): end stage 1 where it stands and leave the vertex to stage 2, whose
