@@ -540,8 +540,14 @@ impl Search {
             if let Some(id) = adopted_from.or_else(|| self.lowest_settled()) {
                 self.maybe_adopt(id, tick);
             }
-            let near = self.grid.nearest_vertex(here);
-            self.map.insert_detected(near);
+            if self.is_trisearch() {
+                // Its nearest vertex is the one it could not reach (often in a wall corner):
+                // map what the sonar shows from here instead of vouching for that one.
+                self.survey_on_the_way();
+            } else {
+                let near = self.grid.nearest_vertex(here);
+                self.map.insert_detected(near);
+            }
             self.mode = Mode::Idle { since_tick: tick };
             return Command::STOP;
         }
