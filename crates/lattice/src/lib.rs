@@ -11,7 +11,8 @@
 //! - [`consensus`]: the rule (1) update of θ and q with meaningful representatives;
 //! - [`map`]: the topological map (Definitions 4.1–4.5) as a mergeable join semilattice;
 //! - [`codec`]: the compact binary form of map entries for packets;
-//! - [`path`]: nearest targets (rule (4)) and shortest routes over the map graph.
+//! - [`path`]: nearest targets (rule (4)) and shortest routes over the map graph;
+//! - [`raster`]: the moves of a square-raster walk without corner cutting.
 
 pub mod angle;
 pub mod codec;
@@ -21,6 +22,7 @@ pub mod grid;
 pub mod index;
 pub mod map;
 pub mod path;
+pub mod raster;
 pub mod symmetry;
 
 pub use angle::{

@@ -16,6 +16,7 @@ use std::cmp::Reverse;
 use std::collections::{BTreeMap, BinaryHeap};
 
 use nalgebra::Point2;
+use trisearch_lattice::raster::{EIGHT_MOVES, cuts_corner};
 
 /// Side of a raster cell. Small enough that a 1 m door keeps a passable lane for a
 /// 0.25 m robot (the inflated jambs leave 0.4 m), large enough that a search over a
@@ -301,26 +302,12 @@ impl Search {
                 }
             }
             let (x, y) = self.xy(k);
-            for (dx, dy) in [
-                (1, 0),
-                (-1, 0),
-                (0, 1),
-                (0, -1),
-                (1, 1),
-                (1, -1),
-                (-1, 1),
-                (-1, -1),
-            ] {
+            for (dx, dy) in EIGHT_MOVES {
                 let (nx, ny) = (x + dx, y + dy);
-                if !self.free(nx, ny) {
+                if !self.free(nx, ny) || cuts_corner(|x, y| self.free(x, y), x, y, dx, dy) {
                     continue;
                 }
-                let diagonal = dx != 0 && dy != 0;
-                // No corner cutting: a diagonal step needs both side cells free.
-                if diagonal && !(self.free(x + dx, y) && self.free(x, y + dy)) {
-                    continue;
-                }
-                let nc = c + if diagonal { DIAGONAL } else { STEP };
+                let nc = c + if dx != 0 && dy != 0 { DIAGONAL } else { STEP };
                 let nk = (ny * self.width + nx) as usize;
                 if nc <= max_cost && nc < self.cost[nk] {
                     self.cost[nk] = nc;

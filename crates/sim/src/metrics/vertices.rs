@@ -16,6 +16,7 @@
 use std::collections::BTreeMap;
 use std::f64::consts::FRAC_1_SQRT_2;
 
+use trisearch_lattice::raster::EIGHT_MOVES;
 use trisearch_lattice::{Frame2, Grid, VertexIndex};
 use trisearch_world::geometry::{bounding_box, edges, point_segment_distance};
 use trisearch_world::{Obstacle, Point, Pose, World};
@@ -544,16 +545,8 @@ impl Passage {
                 (cell / self.columns) as isize,
                 (cell % self.columns) as isize,
             );
-            for (dc, dr) in [
-                (1, 0),
-                (-1, 0),
-                (0, 1),
-                (0, -1),
-                (1, 1),
-                (1, -1),
-                (-1, 1),
-                (-1, -1),
-            ] {
+            for (dc, dr) in EIGHT_MOVES {
+                let (dc, dr) = (dc as isize, dr as isize);
                 let (c, r) = (column + dc, row + dr);
                 if c < 0 || r < 0 || c >= columns || r >= self.rows as isize {
                     continue;
