@@ -197,20 +197,22 @@ impl Mapper {
         }
     }
 
-    /// Verdicts on every vertex within `radius_m` of the vertex `at` (itself excluded).
+    /// Verdicts on every vertex within `radius_m` of the point `from` (a vertex the robot
+    /// stands on, or where it is while driving), except those `skip` names.
+    #[allow(clippy::too_many_arguments)]
     pub fn survey(
         &self,
         grid: &Grid,
-        at: VertexIndex,
+        from: Point2<f64>,
         radius_m: f64,
         margin_m: f64,
         edge_margin_m: f64,
         evidence_width_m: f64,
+        skip: impl Fn(VertexIndex) -> bool,
     ) -> Vec<(VertexIndex, Verdict)> {
-        let from = grid.point(at);
         grid.vertices_within(from, radius_m)
             .into_iter()
-            .filter(|c| *c != at)
+            .filter(|c| !skip(*c))
             .map(|c| {
                 let verdict =
                     self.verdict(grid, from, c, margin_m, edge_margin_m, evidence_width_m);

@@ -683,16 +683,7 @@ impl Search {
     /// Adds the free candidates around `at`; returns the one-step neighbours that are not
     /// in the map and that the sonar left unknown (neither free nor blocked).
     fn survey(&mut self, at: VertexIndex) -> Vec<VertexIndex> {
-        let radius_m = self.params.detect_radius_sides * self.side_m;
-        let mut verdicts = self.mapper.survey(
-            &self.grid,
-            at,
-            radius_m,
-            self.margin_m,
-            self.limits.radius_m + mapping::EDGE_MARGIN_EXTRA_M,
-            self.params.evidence_width_m,
-        );
-        self.settle_occluded(&mut verdicts);
+        let verdicts = self.verdicts_from(self.grid.point(at), |c| c == at);
         let mut unsettled = Vec::new();
         for (v, verdict) in verdicts {
             match verdict {
@@ -713,33 +704,34 @@ impl Search {
     /// trisearch, while driving: map making from where the robot is, not only at vertices
     /// (a door passed between two vertices shows the room behind it for a moment only).
     fn survey_on_the_way(&mut self) {
-        let radius_m = self.params.detect_radius_sides * self.side_m;
-        let here = self.here;
-        let edge_margin_m = self.limits.radius_m + mapping::EDGE_MARGIN_EXTRA_M;
-        let mut verdicts: Vec<(VertexIndex, Verdict)> = self
-            .grid
-            .vertices_within(here, radius_m)
-            .into_iter()
-            .filter(|v| !self.map.contains(*v))
-            .map(|v| {
-                let verdict = self.mapper.verdict(
-                    &self.grid,
-                    here,
-                    v,
-                    self.margin_m,
-                    edge_margin_m,
-                    self.params.evidence_width_m,
-                );
-                (v, verdict)
-            })
-            .collect();
-        self.settle_occluded(&mut verdicts);
+        let map = &self.map;
+        let verdicts = self.verdicts_from(self.here, |v| map.contains(v));
         for (v, verdict) in verdicts {
             if verdict == Verdict::Free {
                 self.map.insert_detected(v);
                 self.pending.settled(v);
             }
         }
+    }
+
+    /// Map making's verdicts on the candidates within the detection radius of `from`, the
+    /// occluded ones settled.
+    fn verdicts_from(
+        &self,
+        from: Point2<f64>,
+        skip: impl Fn(VertexIndex) -> bool,
+    ) -> Vec<(VertexIndex, Verdict)> {
+        let mut verdicts = self.mapper.survey(
+            &self.grid,
+            from,
+            self.params.detect_radius_sides * self.side_m,
+            self.margin_m,
+            self.limits.radius_m + mapping::EDGE_MARGIN_EXTRA_M,
+            self.params.evidence_width_m,
+            skip,
+        );
+        self.settle_occluded(&mut verdicts);
+        verdicts
     }
 
     /// Occluded candidates (no straight way): `paper` counts them blocked; `trisearch` maps
