@@ -30,6 +30,8 @@ struct Team {
     start: Vec<Frame2>,
     world: Vec<Frame2>,
     inbox: Vec<Vec<Received>>,
+    /// What each robot sent in the last tick.
+    sent: Vec<Vec<Vec<u8>>>,
     tick: u64,
     targets: Vec<Point2<f64>>,
 }
@@ -55,6 +57,7 @@ impl Team {
                 .map(|p| Frame2::from_pose(p.0, p.1, p.2))
                 .collect(),
             inbox: vec![Vec::new(); poses.len()],
+            sent: vec![Vec::new(); poses.len()],
             tick: 0,
             targets,
         }
@@ -123,6 +126,7 @@ impl Team {
             let h = normalize_angle(w.rotation_rad + c.angular_rad_s * 0.1);
             let t = w.translation + nalgebra::Vector2::new(h.cos(), h.sin()) * c.linear_m_s * 0.1;
             self.world[id] = Frame2::new(t, h);
+            self.sent[id] = reply.outbox.iter().map(|o| o.payload.clone()).collect();
             for out in reply.outbox {
                 for (to, slot) in next.iter_mut().enumerate() {
                     if to != id && link(id, to) {
@@ -224,6 +228,49 @@ fn maps_converge_across_a_relay_chain() {
             );
         }
     }
+}
+
+/// trisearch's stage-2 alignment flows from the naming anchor down a hop gradient: in the
+/// chain 0 – 2 – 3 – 1 (only chain neighbours hear each other) every robot announces one
+/// hop more than the neighbour nearer robot 0, so robot 1, which never hears a lower id,
+/// still has someone to align to.
+#[test]
+fn alignment_hops_count_the_way_to_the_anchor() {
+    let mut team = Team::new(
+        &[
+            (0.0, 0.0, 0.0),
+            (18.0, 0.0, 2.5),
+            (6.0, 0.0, 1.0),
+            (12.0, 0.0, -2.0),
+        ],
+        Variant::Trisearch,
+        MissionKind::Explore,
+        vec![],
+    );
+    let order = [0usize, 2, 3, 1];
+    let place = |id: usize| order.iter().position(|&k| k == id).unwrap_or(0);
+    let chain = move |a: usize, b: usize| place(a).abs_diff(place(b)) == 1;
+    team.run(200, &chain);
+    let mut hops = [None; 4];
+    for _ in 0..40 {
+        team.step(&chain);
+        for (id, sent) in team.sent.iter().enumerate() {
+            for payload in sent {
+                if let Some(Message::Beacon(b)) = Message::decode(payload) {
+                    hops[id] = Some(b.align_hops);
+                }
+            }
+        }
+    }
+    for id in 0..4 {
+        assert_eq!(team.robots[id].anchor(), 0, "robot {id}");
+        assert_ne!(
+            team.robots[id].telemetry().phase,
+            Phase::Consensus,
+            "robot {id}"
+        );
+    }
+    assert_eq!(hops, [Some(0), Some(3), Some(1), Some(2)]);
 }
 
 #[test]

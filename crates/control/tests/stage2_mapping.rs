@@ -170,14 +170,24 @@ fn pending_candidates_are_looked_at_a_bounded_number_of_times() {
 
 #[test]
 fn the_search_is_not_finished_while_work_is_open() {
+    use MissionKind::{Explore, Patrol, Targets};
+    let done = |mission, map: &TopoMap, open_work, out_of_reach, known, total| {
+        mission::finished(mission, map, open_work, out_of_reach, known, total)
+    };
     let mut map = TopoMap::new();
     map.mark_visited(VertexIndex::new(0, 0), 3);
     map.give_up(VertexIndex::new(1, 0), 4);
-    assert!(mission::finished(MissionKind::Explore, &map, 0, 0, 0));
-    assert!(!mission::finished(MissionKind::Explore, &map, 1, 0, 0));
-    assert!(!mission::finished(MissionKind::Targets, &map, 2, 0, 0));
+    assert!(done(Explore, &map, 0, false, 0, 0));
+    assert!(!done(Explore, &map, 1, false, 0, 0));
+    assert!(!done(Targets, &map, 2, false, 0, 0));
     // Rule (5): targets found end the mission whatever is open.
-    assert!(mission::finished(MissionKind::Targets, &map, 2, 1, 1));
+    assert!(done(Targets, &map, 2, false, 1, 1));
+    // An unvisited vertex keeps the robot going, unless it found no way to it.
+    map.insert_detected(VertexIndex::new(2, 0));
+    assert!(!done(Explore, &map, 0, false, 0, 0));
+    assert!(done(Explore, &map, 0, true, 0, 0));
+    assert!(!done(Explore, &map, 1, true, 0, 0));
+    assert!(!done(Patrol, &map, 0, true, 0, 0));
 }
 
 #[test]

@@ -71,6 +71,8 @@ pub struct Neighbour {
     pub leader: RobotId,
     pub leader_hops: u8,
     pub reference: Grid,
+    /// Its hops to its naming anchor along the stage-2 alignment gradient.
+    pub align_hops: u8,
     pub settled: bool,
     pub heard_tick: u64,
     /// Its position in my odometry frame at `heard_tick`.
@@ -152,6 +154,7 @@ impl Neighbours {
             leader: beacon.leader,
             leader_hops: beacon.leader_hops,
             reference,
+            align_hops: beacon.align_hops,
             settled: false,
             heard_tick: now_tick,
             position: Point2::origin(),
@@ -190,6 +193,7 @@ impl Neighbours {
         entry.leader = beacon.leader;
         entry.leader_hops = beacon.leader_hops;
         entry.reference = reference;
+        entry.align_hops = beacon.align_hops;
         entry.settled = beacon.flags & FLAG_SETTLED != 0;
         entry.heard_tick = now_tick;
         entry.position = entry

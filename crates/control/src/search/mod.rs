@@ -6,6 +6,7 @@
 //! (stage 1), [`naming`] (canonical vertex names), [`mapping`] (map making), [`sharing`]
 //! (map gossip), [`planner`] (rule (4)), [`motion`] (potential field), [`mission`].
 
+pub mod calibration;
 pub mod consensus;
 pub mod mapping;
 pub mod mission;
@@ -14,6 +15,7 @@ pub mod naming;
 pub mod navigation;
 pub mod params;
 pub mod planner;
+pub mod revisit;
 pub mod sharing;
 pub mod wire;
 
@@ -31,7 +33,7 @@ use navigation::NavMap;
 pub use params::{Params, Variant, arrival_tolerance_m, free_margin_m};
 use planner::{Claim, Claims, GoalRule, Plan};
 use sharing::Sharer;
-use wire::{Beacon, FLAG_SETTLED, Message};
+use wire::{Beacon, FLAG_SETTLED, Message, NO_ALIGN_HOPS};
 
 /// Ticks between beacons in stage 1 (each one a frame sample for every neighbour).
 const STAGE1_BEACON_TICKS: u64 = 2;
@@ -48,6 +50,9 @@ const MIN_NAMING_SAMPLES: u32 = 8;
 const INTENT_TICKS: u64 = 10;
 /// Ticks between attempts to find work when idle.
 const IDLE_RETRY_TICKS: u64 = 5;
+/// trisearch: ticks between attempts when the unvisited vertices left were out of reach
+/// (each attempt searches the whole raster).
+const OUT_OF_REACH_RETRY_TICKS: u64 = 30;
 /// Longest in-place sweep, ticks.
 const SCAN_MAX_TICKS: u64 = 40;
 /// trisearch: a vertex seen from here is mapped when the way to it is at most this many
@@ -55,16 +60,38 @@ const SCAN_MAX_TICKS: u64 = 40;
 const REACH_DETOUR_FACTOR: f64 = 2.0;
 /// trisearch, stage 2: frame samples a neighbour needs before the own grid aligns to its,
 /// and the fraction of the gap closed per beacon.
-const ALIGN_MIN_SAMPLES: u32 = 20;
+const ALIGN_MIN_SAMPLES: u32 = 10;
 const ALIGN_WEIGHT: f64 = 0.1;
+/// Largest gap, in grid sides at the robot's vertex, that stage-2 alignment closes. Wider
+/// than the naming tolerance (which decides at adoption whether a lattice is the same one):
+/// a robot can end stage 1 with its grid half a metre off at its own vertex (a degree of
+/// angle 30 m from the origin) and must still be pulled in; names stay the same as long as
+/// the gap is below half a side.
+const ALIGN_TOL_SIDES: f64 = 0.35;
+/// A neighbour counts towards the own alignment hops when heard within this many ticks
+/// (three stage-2 beacon periods at the default).
+const ALIGN_FRESH_TICKS: u64 = 30;
+/// Alignment hops at or beyond this count as no path (stale gradients die out).
+const MAX_ALIGN_HOPS: u8 = 16;
 /// trisearch: ticks a robot stands still aligning after adopting another lattice (its
 /// frame estimate of the neighbour had only a few samples: the grid can be a degree or two
 /// off, and visits made meanwhile would be off by as much as half a metre).
 const ALIGN_SETTLE_TICKS: u64 = 200;
+/// trisearch: a trip whose way left has not got this much shorter for `STALL_TICKS` is
+/// given up like an ET.
+const PROGRESS_STEP_M: f64 = 0.5;
+const STALL_TICKS: u64 = 300;
+/// trisearch: ticks between checks of the own visits against the (aligning) grid.
+const REVISIT_CHECK_TICKS: u64 = 20;
 /// trisearch: ticks between map makings while driving.
 const SURVEY_ON_THE_WAY_TICKS: u64 = 5;
 /// A target is left at once when a hit is this much closer than the margin to it.
 const BLOCKED_SLACK_M: f64 = 0.03;
+/// trisearch leaves a target as walled only when the hits leave less than the robot's
+/// radius plus this around it: a robot can still stand there. (The margin is a rule for
+/// detecting vertices; the team's grid drifts with the odometry by a few decimetres, so a
+/// vertex with the full margin in the world can show less in a robot's own hits.)
+const WALLED_CLEARANCE_EXTRA_M: f64 = 0.03;
 
 #[derive(Debug, Clone)]
 enum Mode {
@@ -83,6 +110,8 @@ enum Mode {
         started_tick: u64,
         budget_ticks: u64,
         purpose: Purpose,
+        /// trisearch: the shortest way left seen so far on this trip, and when.
+        progress: Progress,
     },
     /// Nothing to do for now.
     Idle { since_tick: u64 },
@@ -97,6 +126,17 @@ enum Purpose {
     Retry,
     /// Go to a visited vertex to look at this unsettled neighbour again.
     Look(VertexIndex),
+    /// trisearch: stand again on a vertex of the own visits that the grid has since moved
+    /// away from.
+    Revisit,
+}
+
+/// How close a trip has come to its target: the shortest way left (metres) any re-plan of
+/// it found, and the tick of that re-plan.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Progress {
+    best_m: f64,
+    tick: u64,
 }
 
 /// The search controller of one robot.
@@ -134,6 +174,10 @@ pub struct Search {
     mapper: Mapper,
     /// trisearch: the inflated hit raster it plans on (unused by `paper`).
     nav: NavMap,
+    /// trisearch: the odometry's distance scale, calibrated against the sonar.
+    calibration: calibration::ScaleCalibration,
+    /// trisearch: where the robot stood for its own visits, and the ones it owes again.
+    own_visits: revisit::OwnVisits,
     map: TopoMap,
     sharer: Sharer,
     claims: Claims,
@@ -151,6 +195,8 @@ pub struct Search {
     walled_sent: usize,
     /// Work left besides unvisited vertices (retries, looks), as of the last plan.
     open_work: usize,
+    /// trisearch: the unvisited vertices left are out of this robot's reach (or claimed).
+    out_of_reach: bool,
     /// The latest odometry position.
     here: Point2<f64>,
 }
@@ -202,6 +248,11 @@ impl Search {
             neighbours: Neighbours::default(),
             mapper: Mapper::default(),
             nav: NavMap::new(context.radius_m),
+            own_visits: revisit::OwnVisits::default(),
+            calibration: calibration::ScaleCalibration::new(
+                context.radius_m,
+                context.sonar_max_range_m,
+            ),
             map: TopoMap::new(),
             sharer: Sharer::default(),
             claims: Claims::default(),
@@ -214,6 +265,7 @@ impl Search {
             walled: BTreeSet::new(),
             walled_sent: 0,
             open_work: 0,
+            out_of_reach: false,
             here: Point2::origin(),
         }
     }
@@ -275,7 +327,7 @@ impl Search {
                     && self.phase != Phase::Consensus
                     && beacon.anchor == self.anchor
                 {
-                    self.align_to(from);
+                    self.align_to(from, tick);
                 }
             }
             Message::Map { anchor, entries } => {
@@ -352,6 +404,10 @@ impl Search {
             }
             naming::Adoption::NewLattice => BTreeSet::new(),
         };
+        match adoption {
+            naming::Adoption::Renamed(rename) => self.own_visits.renamed(&rename),
+            naming::Adoption::NewLattice => self.own_visits.clear(),
+        }
         self.walled_sent = 0;
         // Names changed: plan afresh from the vertex the robot is nearest to.
         let far = adoption == naming::Adoption::NewLattice
@@ -366,17 +422,46 @@ impl Search {
         };
     }
 
-    /// trisearch, stage 2: nudges the own grid towards that of a lower-id neighbour on the
-    /// same naming. A robot that finished stage 1 late or alone and adopted a lattice from a
-    /// few frame samples starts off by up to a degree or two (half a metre at 20 m); the
-    /// running frame estimate keeps improving, and so does the grid. Like the naming, the
-    /// alignment flows from the lowest id, whose grid never moves (nor do the earlier visits
-    /// measured against it).
-    fn align_to(&mut self, from: RobotId) {
+    /// Hops from this robot to its naming anchor along neighbours it can align to: 0 for
+    /// the anchor, else one more than the fewest of the settled neighbours on the same
+    /// naming heard lately with a usable frame estimate.
+    fn align_hops(&self, tick: u64) -> u8 {
+        if self.id == self.anchor {
+            return 0;
+        }
+        if self.phase == Phase::Consensus {
+            return NO_ALIGN_HOPS;
+        }
+        self.neighbours
+            .by_id
+            .values()
+            .filter(|n| Self::alignable(n, self.anchor, tick))
+            .map(|n| n.align_hops.saturating_add(1))
+            .filter(|&hops| hops < MAX_ALIGN_HOPS)
+            .min()
+            .unwrap_or(NO_ALIGN_HOPS)
+    }
+
+    fn alignable(n: &consensus::Neighbour, anchor: RobotId, tick: u64) -> bool {
+        n.settled
+            && n.anchor == anchor
+            && n.samples >= ALIGN_MIN_SAMPLES
+            && tick.saturating_sub(n.heard_tick) <= ALIGN_FRESH_TICKS
+    }
+
+    /// trisearch, stage 2: nudges the own grid towards that of a neighbour on the same
+    /// naming that is fewer alignment hops from the anchor. A robot that finished stage 1
+    /// late or alone and adopted a lattice from a few frame samples starts off by up to a
+    /// degree or two (half a metre at 20 m); the running frame estimate keeps improving, and
+    /// so does the grid. The alignment flows from the anchor, whose grid never moves (nor do
+    /// the earlier visits measured against it), down the hop gradient, so a robot that never
+    /// meets a lower id is still pulled in through whoever is between them.
+    fn align_to(&mut self, from: RobotId, tick: u64) {
+        let my_hops = self.align_hops(tick);
         let Some(n) = self.neighbours.by_id.get(&from) else {
             return;
         };
-        if !n.settled || n.samples < ALIGN_MIN_SAMPLES || from >= self.id {
+        if !Self::alignable(n, self.anchor, tick) || n.align_hops >= my_hops {
             return;
         }
         let theirs = consensus::grid_from_named_origin(&n.grid_in_my_frame(), n.origin_name);
@@ -386,7 +471,7 @@ impl Search {
             &theirs,
             near,
             ALIGN_WEIGHT,
-            self.params.naming_tol_m,
+            ALIGN_TOL_SIDES * self.side_m,
             self.params.naming_tol_rad,
         ) {
             self.grid = aligned;
@@ -406,13 +491,25 @@ impl Search {
             started_tick: tick,
             budget_ticks: self.budget_ticks(self.side_m),
             purpose: Purpose::Visit,
+            progress: Progress {
+                best_m: self.side_m,
+                tick,
+            },
         }
     }
 
+    fn cruise_speed_m_s(&self) -> f64 {
+        (self.params.cruise_fraction * self.limits.max_speed_m_s).max(0.05)
+    }
+
     fn budget_ticks(&self, length_m: f64) -> u64 {
-        let speed = (self.params.cruise_fraction * self.limits.max_speed_m_s).max(0.05);
-        let estimate_s = length_m / speed + 2.0;
+        let estimate_s = length_m / self.cruise_speed_m_s() + 2.0;
         ((self.params.et * estimate_s + self.params.et_slack_s) / self.tick_s).ceil() as u64
+    }
+
+    /// Ticks to drive `length_m` at cruise speed, nothing added.
+    fn drive_ticks(&self, length_m: f64) -> u64 {
+        (length_m / self.cruise_speed_m_s() / self.tick_s).ceil() as u64
     }
 
     // ---------------- stage 1 ----------------
@@ -629,6 +726,7 @@ impl Search {
         self.map.mark_visited(at, obs.tick);
         self.my_claim = None;
         if self.is_trisearch() {
+            self.own_visits.record(at, self.here);
             // trisearch sweeps only where needed: a beam aimed at each neighbour the
             // first look left unsettled.
             self.look_or_choose(at, Vec::new(), obs);
@@ -782,7 +880,11 @@ impl Search {
     /// little for the noise).
     fn known_blocked(&self, v: VertexIndex) -> bool {
         let p = self.grid.point(v);
-        let need_m = self.margin_m - BLOCKED_SLACK_M;
+        let need_m = if self.is_trisearch() {
+            self.limits.radius_m + WALLED_CLEARANCE_EXTRA_M
+        } else {
+            self.margin_m - BLOCKED_SLACK_M
+        };
         self.mapper.clearance_of_segment(p, p, need_m) < need_m
     }
 
@@ -795,27 +897,6 @@ impl Search {
             return plan;
         }
         Plan::straight(&self.grid, here, to)
-    }
-
-    /// trisearch found no way to any unvisited vertex it may take: those that nobody else
-    /// claimed are given up (and the give-up shared), so that the robot can finish and a
-    /// robot that can reach them retries them at the end.
-    fn give_up_unreachable(&mut self, tick: u64) {
-        // Patrol never gives up: a due vertex out of reach now is due again later.
-        if self.mission == MissionKind::Patrol {
-            return;
-        }
-        let rule = self.goal_rule(tick);
-        let stuck: Vec<VertexIndex> = self
-            .map
-            .iter()
-            .filter(|(v, r)| rule.accepts(r) && !self.claims.claimed(*v))
-            .map(|(v, _)| v)
-            .collect();
-        for v in stuck {
-            self.map.give_up(v, tick);
-            *self.give_ups.entry(v).or_insert(0) += 1;
-        }
     }
 
     fn choose_next(&mut self, obs: &Observation) {
@@ -831,10 +912,25 @@ impl Search {
             &self.nav,
             here,
             self.goal_rule(tick),
+            |v| self.own_visits.owes(v),
             |v| coordinate && self.claims.claimed(v),
         );
-        if plan.is_none() && coordinate {
-            self.give_up_unreachable(tick);
+        if plan.as_ref().is_some_and(|p| {
+            self.own_visits.owes(p.target) && self.map.state(p.target) == Some(VertexState::Visited)
+        }) {
+            purpose = Purpose::Revisit;
+        }
+        // trisearch found no way to any unvisited vertex it may take: it is done unless
+        // something else turns up, and keeps looking now and then. Nothing is given up for
+        // the team: another robot, or this one later, may have a way (giving them up sent
+        // the vertices a robot shut in by its own smeared hits could not reach to the
+        // retry pass of everyone, with one retry each).
+        self.out_of_reach = plan.is_none() && coordinate && self.map.has_unvisited();
+        if self.out_of_reach {
+            let owed: Vec<VertexIndex> = self.own_visits.owed().collect();
+            for v in owed {
+                self.own_visits.forgive(v);
+            }
         }
         let claims = &self.claims;
         if plan.is_none() && self.mission == MissionKind::Patrol {
@@ -864,6 +960,7 @@ impl Search {
                 &self.nav,
                 here,
                 rule,
+                |_| false,
                 retry,
             );
             if plan.is_some() {
@@ -893,6 +990,10 @@ impl Search {
                     .then(|| (plan.target, planner::cost_dm(plan.length_m)));
                 Mode::Travel {
                     budget_ticks: self.budget_ticks(plan.length_m),
+                    progress: Progress {
+                        best_m: plan.length_m,
+                        tick,
+                    },
                     plan,
                     next: 0,
                     started_tick: tick,
@@ -913,6 +1014,9 @@ impl Search {
         }
         let here = Self::position(obs);
         self.claims.expire(tick, self.params.intent_ttl_ticks);
+        if self.is_trisearch() && tick.is_multiple_of(REVISIT_CHECK_TICKS) {
+            self.own_visits.check(&self.grid);
+        }
         match self.mode.clone() {
             Mode::Scan {
                 at,
@@ -933,7 +1037,12 @@ impl Search {
                 motion::turn_to(&obs.odometry, goal_heading_rad, &self.limits)
             }
             Mode::Idle { since_tick } => {
-                if tick >= since_tick + IDLE_RETRY_TICKS || since_tick == tick {
+                let retry_ticks = if self.out_of_reach {
+                    OUT_OF_REACH_RETRY_TICKS
+                } else {
+                    IDLE_RETRY_TICKS
+                };
+                if tick >= since_tick + retry_ticks || since_tick == tick {
                     self.choose_next(obs);
                     if matches!(self.mode, Mode::Idle { .. }) {
                         self.mode = Mode::Idle { since_tick: tick };
@@ -959,6 +1068,7 @@ impl Search {
                 started_tick,
                 budget_ticks,
                 purpose,
+                progress,
             } => {
                 let target = plan.target;
                 let rule = self.goal_rule(tick);
@@ -972,6 +1082,7 @@ impl Search {
                     }),
                     Purpose::Retry => self.map.state(target) != Some(VertexState::Visited),
                     Purpose::Look(v) => !self.map.contains(v),
+                    Purpose::Revisit => self.own_visits.owes(target),
                 };
                 let beaten = self.is_trisearch()
                     && self
@@ -987,6 +1098,11 @@ impl Search {
                 let walled = !matches!(purpose, Purpose::Look(_))
                     && (self.grid.point(target) - here).norm() < 2.0 * self.margin_m + 1.0
                     && self.known_blocked(target);
+                if walled && purpose == Purpose::Revisit {
+                    self.own_visits.forgive(target);
+                    self.choose_next(obs);
+                    return Command::STOP;
+                }
                 if walled {
                     self.map.give_up(target, tick);
                     self.give_ups.insert(target, planner::GIVE_UP_ATTEMPTS);
@@ -1000,6 +1116,9 @@ impl Search {
                     if let Purpose::Look(v) = purpose {
                         // The look place was not reached: that counts as a look.
                         self.pending.unsettled(v, target);
+                    } else if purpose == Purpose::Revisit {
+                        // It was stood on once; no give-up for the team.
+                        self.own_visits.forgive(target);
                     } else {
                         // ET (Sect. 4.1): the trip took too long; leave the vertex and say
                         // so.
@@ -1028,12 +1147,13 @@ impl Search {
                 // Vertices passed on the way count as visited (trisearch).
                 if self.is_trisearch() {
                     let at = self.grid.nearest_vertex(here);
-                    if at != target
-                        && self.map.state(at) == Some(VertexState::Detected)
-                        && (self.grid.point(at) - here).norm() <= self.arrival_m
-                    {
+                    let on_it = (self.grid.point(at) - here).norm() <= self.arrival_m;
+                    if at != target && self.map.state(at) == Some(VertexState::Detected) && on_it {
                         self.map.mark_visited(at, tick);
+                        self.own_visits.record(at, here);
                         self.survey(at);
+                    } else if at != target && on_it && self.own_visits.owes(at) {
+                        self.own_visits.record(at, here);
                     }
                 }
                 let last = plan.path.len().saturating_sub(1);
@@ -1062,6 +1182,34 @@ impl Search {
                         return Command::STOP;
                     }
                     self.mode = current;
+                    // ET, foreseen: even at cruise speed the way found now does not fit in
+                    // what is left of the budget. The raster is optimistic about unseen
+                    // space, so ways only grow as walls show up; give up now rather than
+                    // drive on until the budget runs out. (A vertex just outside a wall,
+                    // seen through gaps between sparse hits, sent robots round and round
+                    // the building for minutes.)
+                    let hopeless =
+                        tick + self.drive_ticks(fresh.length_m) > started_tick + budget_ticks;
+                    // ET, too: the way left has not got shorter for a while (a robot wedged
+                    // in a door corner spinning on the spot, minutes on end, while its
+                    // budget was that of a 37 m trip).
+                    let stalled = fresh.length_m > progress.best_m - PROGRESS_STEP_M
+                        && tick > progress.tick + STALL_TICKS;
+                    if let Mode::Travel {
+                        budget_ticks: left,
+                        progress: seen,
+                        ..
+                    } = &mut self.mode
+                    {
+                        if hopeless || stalled {
+                            *left = 0;
+                        } else if fresh.length_m <= progress.best_m - PROGRESS_STEP_M {
+                            *seen = Progress {
+                                best_m: fresh.length_m,
+                                tick,
+                            };
+                        }
+                    }
                     self.my_claim = Some((target, planner::cost_dm(fresh.length_m)));
                     plan.path = fresh.path;
                     next = 0;
@@ -1114,6 +1262,7 @@ impl Search {
             origin_name: name,
             leader: self.leadership.leader,
             leader_hops: self.leadership.hops,
+            align_hops: self.align_hops(obs.tick),
             ref_origin_x_m: reference.origin.x as f32,
             ref_origin_y_m: reference.origin.y as f32,
             ref_angle_rad: reference.angle_rad as f32,
@@ -1128,6 +1277,28 @@ impl Search {
 
 impl Controller for Search {
     fn step(&mut self, obs: &Observation, inbox: &[Received]) -> Reply {
+        if !self.is_trisearch() {
+            return self.step_calibrated(obs, inbox);
+        }
+        // trisearch sees its odometry through the sonar-calibrated distance scale.
+        let odometry = self
+            .calibration
+            .update(&obs.odometry, &obs.sonar, &obs.neighbours);
+        let calibrated = Observation {
+            odometry,
+            ..obs.clone()
+        };
+        self.step_calibrated(&calibrated, inbox)
+    }
+
+    fn telemetry(&self) -> Telemetry {
+        self.telemetry_now()
+    }
+}
+
+impl Search {
+    /// One tick on an observation whose odometry is the one the robot believes.
+    fn step_calibrated(&mut self, obs: &Observation, inbox: &[Received]) -> Reply {
         let tick = obs.tick;
         if obs.odometry.x_m.is_finite() && obs.odometry.y_m.is_finite() {
             self.here = Self::position(obs);
@@ -1168,6 +1339,7 @@ impl Controller for Search {
                             self.mission,
                             &self.map,
                             self.open_work,
+                            self.out_of_reach,
                             self.targets.len(),
                             self.targets_total,
                         );
@@ -1252,7 +1424,13 @@ impl Controller for Search {
         }
     }
 
-    fn telemetry(&self) -> Telemetry {
+    /// trisearch: the factor its odometry's distance increments are multiplied by (1 for
+    /// paper, and until the sonar gave enough evidence).
+    pub fn odometry_scale(&self) -> f64 {
+        self.calibration.scale()
+    }
+
+    fn telemetry_now(&self) -> Telemetry {
         Telemetry {
             phase: self.phase,
             consensus_done_tick: self.consensus_done_tick,

@@ -58,9 +58,16 @@ pub struct Beacon {
     pub ref_origin_x_m: f32,
     pub ref_origin_y_m: f32,
     pub ref_angle_rad: f32,
+    /// Stage 2 (trisearch): hops from the sender to its naming anchor along neighbours it
+    /// can align to ([`NO_ALIGN_HOPS`] when it has no such path); grids align down this
+    /// gradient.
+    pub align_hops: u8,
     /// (neighbour id, bearing at which the sender sees it).
     pub bearings: Vec<(RobotId, f32)>,
 }
+
+/// `Beacon::align_hops` of a robot with no alignment path to its anchor.
+pub const NO_ALIGN_HOPS: u8 = u8::MAX;
 
 /// Everything a search controller sends.
 #[derive(Debug, Clone, PartialEq)]
@@ -149,6 +156,7 @@ impl Message {
                 for v in [b.ref_origin_x_m, b.ref_origin_y_m, b.ref_angle_rad] {
                     out.extend_from_slice(&v.to_le_bytes());
                 }
+                out.push(b.align_hops);
                 put_u64(&mut out, b.bearings.len() as u64);
                 for (id, bearing) in &b.bearings {
                     put_u64(&mut out, u64::from(*id));
@@ -223,6 +231,7 @@ impl Message {
                 for v in &mut r {
                     *v = take_f32(bytes, &mut pos)?;
                 }
+                let align_hops = take_byte(bytes, &mut pos)?;
                 let n = take_u64(bytes, &mut pos).ok()?;
                 // Each bearing takes at least 3 bytes: bound the allocation by the input.
                 let n = usize::try_from(n)
@@ -252,6 +261,7 @@ impl Message {
                     ref_origin_x_m: r[0],
                     ref_origin_y_m: r[1],
                     ref_angle_rad: r[2],
+                    align_hops,
                     bearings,
                 })
             }
@@ -335,6 +345,7 @@ mod tests {
                 ref_origin_x_m: 0.5,
                 ref_origin_y_m: -1.5,
                 ref_angle_rad: 0.3,
+                align_hops: 4,
                 bearings: vec![(1, 0.5), (9, -3.0)],
             }),
             Message::Map {
