@@ -1,8 +1,10 @@
 //! The paper's algorithm, end to end through the built binary, on every shipped world and
-//! on the external Stage worlds: explore ends by itself with (nearly) full ground-truth
-//! vertex coverage and one common grid, `targets` stops once every target is found, `patrol` keeps revisiting, and a
-//! team split beyond radio range reports several grids without hanging. Seeds are printed
-//! on failure; `trisearch sweep` runs the full 10-seed acceptance (docs/results.md).
+//! on the external Stage worlds: explore ends by itself on one common grid with full
+//! ground-truth vertex coverage (`trisearch`; nearly full for `paper`, and for `trisearch`
+//! in the hospital), `targets` stops once every target is found, `patrol` keeps revisiting,
+//! and a team split beyond radio range reports several grids without hanging. Seeds are
+//! printed on failure; `trisearch sweep` runs the full 10-seed acceptance
+//! (docs/results.md).
 
 use std::path::{Path, PathBuf};
 
@@ -11,12 +13,20 @@ use serde_json::Value;
 
 const ALGORITHMS: [&str; 2] = ["trisearch", "paper"];
 
-/// Ground-truth vertex coverage every explore run must reach here. The goal of issue 5 is
-/// 100 %, and most runs get there (trisearch: 145 of 150 on paper-528, 24 of 30 in the
-/// hospital); the rest miss one to a few vertices (a visit half a metre off after drift, a
-/// corner given up after ET). The end-to-end tests hold every run to this floor;
-/// docs/results.md records the exact figures of the 10-seed sweeps, misses included.
+/// Ground-truth vertex coverage every explore run must reach, the goal of issue 5:
+/// `trisearch` is held to it everywhere but in the worlds of [`TRISEARCH_SHORT_OF_FULL`].
+const FULL_COVERAGE: f64 = 1.0;
+
+/// The floor below full coverage for `paper` everywhere (as written it drives straight
+/// between vertices and has no drift correction: it misses a few vertices in some runs) and
+/// for `trisearch` in [`TRISEARCH_SHORT_OF_FULL`]. docs/results.md records the exact figures
+/// of the 10-seed sweeps, misses included.
 const MIN_VERTEX_COVERAGE: f64 = 0.94;
+
+/// Worlds where `trisearch` still misses vertices in some runs (the hospital: a corner or a
+/// door jamb given up, and now and then a team that never detects the corridor beyond a
+/// narrowing; docs/algorithm.md, "Known gaps").
+const TRISEARCH_SHORT_OF_FULL: [&str; 1] = ["stage-hospital"];
 
 /// Worlds whose doors are narrower than a grid side: no lattice edge passes through them,
 /// so `paper` as written (straight-line driving between vertices, map making along lattice
@@ -27,10 +37,10 @@ const PAPER_CANNOT_PASS: [&str; 1] = ["stage-hospital"];
 
 fn coverage_floor(world: &Path, algorithm: &str) -> f64 {
     let stem = world.file_stem().and_then(|s| s.to_str()).unwrap_or("");
-    if algorithm == "paper" && PAPER_CANNOT_PASS.contains(&stem) {
-        0.0
-    } else {
-        MIN_VERTEX_COVERAGE
+    match algorithm {
+        "paper" if PAPER_CANNOT_PASS.contains(&stem) => 0.0,
+        "trisearch" if !TRISEARCH_SHORT_OF_FULL.contains(&stem) => FULL_COVERAGE,
+        _ => MIN_VERTEX_COVERAGE,
     }
 }
 

@@ -87,11 +87,16 @@ const REVISIT_CHECK_TICKS: u64 = 20;
 const SURVEY_ON_THE_WAY_TICKS: u64 = 5;
 /// A target is left at once when a hit is this much closer than the margin to it.
 const BLOCKED_SLACK_M: f64 = 0.03;
-/// trisearch leaves a target as walled only when the hits leave less than the robot's
-/// radius plus this around it: a robot can still stand there. (The margin is a rule for
-/// detecting vertices; the team's grid drifts with the odometry by a few decimetres, so a
-/// vertex with the full margin in the world can show less in a robot's own hits.)
-const WALLED_CLEARANCE_EXTRA_M: f64 = 0.03;
+/// trisearch leaves a target as walled only when its own hits put a wall within the robot's
+/// radius less this of it: the robot's body would have to be inside the wall. (The margin
+/// is a rule for detecting vertices; the team's grid drifts with the odometry by a few
+/// decimetres, so a vertex with the full margin in the world can show much less in a
+/// robot's own hits.)
+const WALLED_INSIDE_M: f64 = 0.05;
+/// trisearch: a target whose hits leave less than the radius plus this around it is tight;
+/// the robot stands on it from as close as it gets, within this fraction of a side.
+const TIGHT_EXTRA_M: f64 = 0.1;
+const TIGHT_ARRIVAL_SIDES: f64 = 0.125;
 
 #[derive(Debug, Clone)]
 enum Mode {
@@ -881,10 +886,20 @@ impl Search {
     fn known_blocked(&self, v: VertexIndex) -> bool {
         let p = self.grid.point(v);
         let need_m = if self.is_trisearch() {
-            self.limits.radius_m + WALLED_CLEARANCE_EXTRA_M
+            self.limits.radius_m - WALLED_INSIDE_M
         } else {
             self.margin_m - BLOCKED_SLACK_M
         };
+        self.mapper.clearance_of_segment(p, p, need_m) < need_m
+    }
+
+    /// trisearch: the own hits leave the robot little room on `v` (it gets only so close).
+    fn tight(&self, v: VertexIndex) -> bool {
+        if !self.is_trisearch() {
+            return false;
+        }
+        let p = self.grid.point(v);
+        let need_m = self.limits.radius_m + TIGHT_EXTRA_M;
         self.mapper.clearance_of_segment(p, p, need_m) < need_m
     }
 
@@ -1135,7 +1150,10 @@ impl Search {
                     return Command::STOP;
                 }
                 let target_point = self.grid.point(target);
-                if (target_point - here).norm() <= self.arrival_m {
+                let to_target_m = (target_point - here).norm();
+                if to_target_m <= self.arrival_m
+                    || (to_target_m <= TIGHT_ARRIVAL_SIDES * self.side_m && self.tight(target))
+                {
                     self.arrive(target, obs);
                     return Command::STOP;
                 }
