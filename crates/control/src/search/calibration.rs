@@ -156,10 +156,6 @@ impl ScaleCalibration {
             };
             self.advance(pair, sighting, raw.heading_rad, step, steady);
         }
-        if self.odometry_sum_m > 0.0 {
-            let weight = self.odometry_sum_m / (self.odometry_sum_m + SHRINK_M);
-            self.scale = 1.0 + weight * (self.median_ratio() - 1.0);
-        }
         self.corrected
     }
 
@@ -218,6 +214,10 @@ impl ScaleCalibration {
             *w += odometry_m * odometry_m;
             self.weight_sum_m2 += odometry_m * odometry_m;
             self.odometry_sum_m += odometry_m;
+            // The estimate changes only here (it takes effect from the next tick's
+            // increment on).
+            let weight = self.odometry_sum_m / (self.odometry_sum_m + SHRINK_M);
+            self.scale = 1.0 + weight * (self.median_ratio() - 1.0);
         }
     }
 

@@ -920,15 +920,17 @@ impl Search {
         let at = self.grid.nearest_vertex(here);
         let coordinate = self.is_trisearch();
         let mut purpose = Purpose::Visit;
+        let rule = self.goal_rule(tick);
         let mut plan = planner::choose(
             self.params.variant,
             &self.grid,
             &self.map,
             &self.nav,
             here,
-            self.goal_rule(tick),
-            |v| self.own_visits.owes(v),
-            |v| coordinate && self.claims.claimed(v),
+            |v, r| {
+                (rule.accepts(r) || self.own_visits.owes(v))
+                    && !(coordinate && self.claims.claimed(v))
+            },
         );
         if plan.as_ref().is_some_and(|p| {
             self.own_visits.owes(p.target) && self.map.state(p.target) == Some(VertexState::Visited)
@@ -942,10 +944,7 @@ impl Search {
         // retry pass of everyone, with one retry each).
         self.out_of_reach = plan.is_none() && coordinate && self.map.has_unvisited();
         if self.out_of_reach {
-            let owed: Vec<VertexIndex> = self.own_visits.owed().collect();
-            for v in owed {
-                self.own_visits.forgive(v);
-            }
+            self.own_visits.forgive_all();
         }
         let claims = &self.claims;
         if plan.is_none() && self.mission == MissionKind::Patrol {
@@ -974,9 +973,7 @@ impl Search {
                 &self.map,
                 &self.nav,
                 here,
-                rule,
-                |_| false,
-                retry,
+                |v, r| rule.accepts(r) && !retry(v),
             );
             if plan.is_some() {
                 purpose = Purpose::Retry;
@@ -1166,12 +1163,14 @@ impl Search {
                 if self.is_trisearch() {
                     let at = self.grid.nearest_vertex(here);
                     let on_it = (self.grid.point(at) - here).norm() <= self.arrival_m;
-                    if at != target && self.map.state(at) == Some(VertexState::Detected) && on_it {
-                        self.map.mark_visited(at, tick);
-                        self.own_visits.record(at, here);
-                        self.survey(at);
-                    } else if at != target && on_it && self.own_visits.owes(at) {
-                        self.own_visits.record(at, here);
+                    if at != target && on_it {
+                        if self.map.state(at) == Some(VertexState::Detected) {
+                            self.map.mark_visited(at, tick);
+                            self.own_visits.record(at, here);
+                            self.survey(at);
+                        } else if self.own_visits.owes(at) {
+                            self.own_visits.record(at, here);
+                        }
                     }
                 }
                 let last = plan.path.len().saturating_sub(1);
@@ -1220,6 +1219,8 @@ impl Search {
                     } = &mut self.mode
                     {
                         if hopeless || stalled {
+                            // The ET branch above ends the trip on the next tick, as for
+                            // a budget run out.
                             *left = 0;
                         } else if fresh.length_m <= progress.best_m - PROGRESS_STEP_M {
                             *seen = Progress {
@@ -1440,12 +1441,6 @@ impl Search {
                 })
                 .collect(),
         }
-    }
-
-    /// trisearch: the factor its odometry's distance increments are multiplied by (1 for
-    /// paper, and until the sonar gave enough evidence).
-    pub fn odometry_scale(&self) -> f64 {
-        self.calibration.scale()
     }
 
     fn telemetry_now(&self) -> Telemetry {

@@ -141,20 +141,16 @@ pub fn cost_dm(length_m: f64) -> u32 {
     (length_m * 10.0).round().clamp(0.0, f64::from(u32::MAX)) as u32
 }
 
-/// Chooses the next target from `here` (robot position): a vertex the rule accepts, or one
-/// `also` wants whatever its state, and not `excluded`.
-#[allow(clippy::too_many_arguments)]
+/// Chooses the next target from `here` (robot position) among the vertices of the map that
+/// `goal` wants.
 pub fn choose(
     variant: Variant,
     grid: &Grid,
     map: &TopoMap,
     nav: &NavMap,
     here: Point2<f64>,
-    rule: GoalRule,
-    also: impl Fn(VertexIndex) -> bool,
-    excluded: impl Fn(VertexIndex) -> bool,
+    goal: impl Fn(VertexIndex, &VertexRecord) -> bool,
 ) -> Option<Plan> {
-    let goal = |v: VertexIndex, r: &VertexRecord| (rule.accepts(r) || also(v)) && !excluded(v);
     match variant {
         Variant::Paper => nearest_by_straight_line(grid, map, here, goal)
             .map(|(target, _)| Plan::straight(grid, here, target)),

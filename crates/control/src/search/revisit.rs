@@ -60,6 +60,13 @@ impl OwnVisits {
         self.stood.remove(&v);
     }
 
+    /// Gives up on every owed vertex.
+    pub fn forgive_all(&mut self) {
+        for v in std::mem::take(&mut self.owed) {
+            self.stood.remove(&v);
+        }
+    }
+
     /// The names changed by `rename` (same lattice, new naming).
     pub fn renamed(&mut self, rename: &IndexMap) {
         self.stood = self
