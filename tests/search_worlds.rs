@@ -1,7 +1,6 @@
 //! The paper's algorithm, end to end through the built binary, on every shipped world and
 //! on the external Stage worlds: explore ends by itself on one common grid with full
-//! ground-truth vertex coverage (`trisearch`; nearly full for `paper`, and for `trisearch`
-//! in the hospital), `targets` stops once every target is found, `patrol` keeps revisiting,
+//! ground-truth vertex coverage (`trisearch`; nearly full for `paper`), `targets` stops once every target is found, `patrol` keeps revisiting,
 //! and a team split beyond radio range reports several grids without hanging. Seeds are
 //! printed on failure; `trisearch sweep` runs the full 10-seed acceptance
 //! (docs/results.md).
@@ -13,20 +12,14 @@ use serde_json::Value;
 
 const ALGORITHMS: [&str; 2] = ["trisearch", "paper"];
 
-/// Ground-truth vertex coverage every explore run must reach, the goal of issue 5:
-/// `trisearch` is held to it everywhere but in the worlds of [`TRISEARCH_SHORT_OF_FULL`].
+/// Ground-truth vertex coverage every explore run of `trisearch` must reach, in every world
+/// (the goal of issue 5).
 const FULL_COVERAGE: f64 = 1.0;
 
-/// The floor below full coverage for `paper` everywhere (as written it drives straight
-/// between vertices and has no drift correction: it misses a few vertices in some runs) and
-/// for `trisearch` in [`TRISEARCH_SHORT_OF_FULL`]. docs/results.md records the exact figures
-/// of the 10-seed sweeps, misses included.
+/// The floor below full coverage for `paper` (as written it drives straight between
+/// vertices and has no drift correction: it misses a few vertices in some runs).
+/// docs/results.md records the exact figures of the 10-seed sweeps, misses included.
 const MIN_VERTEX_COVERAGE: f64 = 0.94;
-
-/// Worlds where `trisearch` still misses vertices in some runs (the hospital: a corner or a
-/// door jamb given up, and now and then a team that never detects the corridor beyond a
-/// narrowing; docs/algorithm.md, "Known gaps").
-const TRISEARCH_SHORT_OF_FULL: [&str; 1] = ["stage-hospital"];
 
 /// Worlds whose doors are narrower than a grid side: no lattice edge passes through them,
 /// so `paper` as written (straight-line driving between vertices, map making along lattice
@@ -39,7 +32,7 @@ fn coverage_floor(world: &Path, algorithm: &str) -> f64 {
     let stem = world.file_stem().and_then(|s| s.to_str()).unwrap_or("");
     match algorithm {
         "paper" if PAPER_CANNOT_PASS.contains(&stem) => 0.0,
-        "trisearch" if !TRISEARCH_SHORT_OF_FULL.contains(&stem) => FULL_COVERAGE,
+        "trisearch" => FULL_COVERAGE,
         _ => MIN_VERTEX_COVERAGE,
     }
 }

@@ -17,6 +17,7 @@ pub mod params;
 pub mod planner;
 pub mod revisit;
 pub mod sharing;
+pub mod verdicts;
 pub mod wire;
 
 use std::collections::BTreeSet;
@@ -194,10 +195,9 @@ pub struct Search {
     pending: mapping::Pending,
     /// This robot's own ET give-ups per vertex (bounds the retries).
     give_ups: std::collections::BTreeMap<VertexIndex, u32>,
-    /// trisearch: vertices the team's sonar showed walled in (never retried), and how many
-    /// of them were last sent.
-    walled: BTreeSet<VertexIndex>,
-    walled_sent: usize,
+    /// trisearch: the team's verdicts on vertices nobody could stand on (walled ones are
+    /// never retried).
+    verdicts: verdicts::Verdicts,
     /// Work left besides unvisited vertices (retries, looks), as of the last plan.
     open_work: usize,
     /// trisearch: the unvisited vertices left are out of this robot's reach (or claimed).
@@ -267,8 +267,7 @@ impl Search {
             mode: Mode::Idle { since_tick: 0 },
             pending: mapping::Pending::default(),
             give_ups: std::collections::BTreeMap::new(),
-            walled: BTreeSet::new(),
-            walled_sent: 0,
+            verdicts: verdicts::Verdicts::default(),
             open_work: 0,
             out_of_reach: false,
             here: Point2::origin(),
@@ -370,7 +369,12 @@ impl Search {
             Message::Targets { ids } => self.targets.extend(ids),
             Message::Walled { anchor, vertices } => {
                 if anchor == self.anchor && self.phase != Phase::Consensus {
-                    self.walled.extend(vertices);
+                    self.verdicts.merge_walled(vertices);
+                }
+            }
+            Message::Struck { anchor, vertices } => {
+                if anchor == self.anchor && self.phase != Phase::Consensus {
+                    self.verdicts.merge_struck(vertices);
                 }
             }
         }
@@ -403,17 +407,16 @@ impl Search {
         self.my_claim = None;
         self.pending.clear();
         self.give_ups.clear();
-        self.walled = match adoption {
-            naming::Adoption::Renamed(rename) => {
-                self.walled.iter().map(|v| rename.apply(*v)).collect()
-            }
-            naming::Adoption::NewLattice => BTreeSet::new(),
-        };
         match adoption {
-            naming::Adoption::Renamed(rename) => self.own_visits.renamed(&rename),
-            naming::Adoption::NewLattice => self.own_visits.clear(),
+            naming::Adoption::Renamed(rename) => {
+                self.verdicts.renamed(&rename);
+                self.own_visits.renamed(&rename);
+            }
+            naming::Adoption::NewLattice => {
+                self.verdicts.clear();
+                self.own_visits.clear();
+            }
         }
-        self.walled_sent = 0;
         // Names changed: plan afresh from the vertex the robot is nearest to.
         let far = adoption == naming::Adoption::NewLattice
             || angle_gap_rad > self.params.agree_tol_rad / 3.0
@@ -786,7 +789,8 @@ impl Search {
     /// Adds the free candidates around `at`; returns the one-step neighbours that are not
     /// in the map and that the sonar left unknown (neither free nor blocked).
     fn survey(&mut self, at: VertexIndex) -> Vec<VertexIndex> {
-        let verdicts = self.verdicts_from(self.grid.point(at), |c| c == at);
+        let radius_sides = self.params.detect_radius_sides;
+        let verdicts = self.verdicts_from(self.grid.point(at), radius_sides, |c| c == at);
         let mut unsettled = Vec::new();
         for (v, verdict) in verdicts {
             match verdict {
@@ -808,7 +812,8 @@ impl Search {
     /// (a door passed between two vertices shows the room behind it for a moment only).
     fn survey_on_the_way(&mut self) {
         let map = &self.map;
-        let verdicts = self.verdicts_from(self.here, |v| map.contains(v));
+        let radius_sides = self.params.drive_detect_radius_sides;
+        let verdicts = self.verdicts_from(self.here, radius_sides, |v| map.contains(v));
         for (v, verdict) in verdicts {
             if verdict == Verdict::Free {
                 self.map.insert_detected(v);
@@ -822,12 +827,13 @@ impl Search {
     fn verdicts_from(
         &self,
         from: Point2<f64>,
+        radius_sides: f64,
         skip: impl Fn(VertexIndex) -> bool,
     ) -> Vec<(VertexIndex, Verdict)> {
         let mut verdicts = self.mapper.survey(
             &self.grid,
             from,
-            self.params.detect_radius_sides * self.side_m,
+            radius_sides * self.side_m,
             self.margin_m,
             self.limits.radius_m + mapping::EDGE_MARGIN_EXTRA_M,
             self.params.evidence_width_m,
@@ -891,6 +897,12 @@ impl Search {
             self.margin_m - BLOCKED_SLACK_M
         };
         self.mapper.clearance_of_segment(p, p, need_m) < need_m
+    }
+
+    /// Close enough to `target` for the own sonar hits around it to be dense: what goes
+    /// wrong here is about the vertex, not the way to it.
+    fn near_target(&self, target: VertexIndex, here: Point2<f64>) -> bool {
+        (self.grid.point(target) - here).norm() < 2.0 * self.margin_m + 1.0
     }
 
     /// trisearch: the own hits leave the robot little room on `v` (it gets only so close).
@@ -960,7 +972,7 @@ impl Search {
             let retry = |v: VertexIndex| {
                 give_ups.get(&v).copied().unwrap_or(0) >= planner::GIVE_UP_ATTEMPTS
                     || (coordinate && claims.claimed(v))
-                    || self.walled.contains(&v)
+                    || self.verdicts.is_walled(v)
                     || self.known_blocked(v)
             };
             let rule = GoalRule {
@@ -1108,7 +1120,7 @@ impl Search {
                 // seen when it was detected were too sparse): it cannot be stood on, so
                 // leave it now instead of pushing against the wall until ET.
                 let walled = !matches!(purpose, Purpose::Look(_))
-                    && (self.grid.point(target) - here).norm() < 2.0 * self.margin_m + 1.0
+                    && self.near_target(target, here)
                     && self.known_blocked(target);
                 if walled && purpose == Purpose::Revisit {
                     self.own_visits.forgive(target);
@@ -1119,7 +1131,7 @@ impl Search {
                     self.map.give_up(target, tick);
                     self.give_ups.insert(target, planner::GIVE_UP_ATTEMPTS);
                     if self.is_trisearch() {
-                        self.walled.insert(target);
+                        self.verdicts.wall(target);
                     }
                     self.choose_next(obs);
                     return Command::STOP;
@@ -1136,11 +1148,19 @@ impl Search {
                         // so.
                         self.map.give_up(target, tick);
                         *self.give_ups.entry(target).or_insert(0) += 1;
-                        // trisearch: a retry that fails too settles it for the team (each
-                        // robot retrying every give-up made the end of a search last as
-                        // long as the search itself).
+                        // trisearch: a retry that fails next to the vertex settles it for
+                        // the team (each robot retrying every give-up made the end of a
+                        // search last as long as the search itself); one that fails away
+                        // from it strikes it, and the second strike settles it (see
+                        // `verdicts`). A robot strikes a vertex once: the second strike
+                        // comes from another robot, on another way.
                         if purpose == Purpose::Retry && self.is_trisearch() {
-                            self.walled.insert(target);
+                            if self.near_target(target, here) {
+                                self.verdicts.wall(target);
+                            } else {
+                                self.verdicts.strike(target);
+                                self.give_ups.insert(target, planner::GIVE_UP_ATTEMPTS);
+                            }
                         }
                     }
                     self.choose_next(obs);
@@ -1407,21 +1427,14 @@ impl Search {
                 });
             }
         }
-        // The walled set: when it grew, and with the digests (a late joiner catches up).
-        if self.is_trisearch()
-            && self.phase != Phase::Consensus
-            && !self.walled.is_empty()
-            && (self.walled.len() != self.walled_sent
-                || (tick + offset).is_multiple_of(self.params.digest_ticks.max(1)))
-        {
-            self.walled_sent = self.walled.len();
-            let all: Vec<VertexIndex> = self.walled.iter().copied().collect();
-            for chunk in all.chunks(self.params.entries_per_packet.max(1)) {
-                messages.push(Message::Walled {
-                    anchor: self.anchor,
-                    vertices: chunk.to_vec(),
-                });
-            }
+        // The verdicts: when a set grew, and with the digests (a late joiner catches up).
+        if self.is_trisearch() && self.phase != Phase::Consensus {
+            self.verdicts.messages(
+                self.anchor,
+                (tick + offset).is_multiple_of(self.params.digest_ticks.max(1)),
+                self.params.entries_per_packet,
+                &mut messages,
+            );
         }
         if self.targets.len() != self.targets_sent
             || (!self.targets.is_empty()

@@ -68,6 +68,10 @@ pub struct Params {
     // ---- map making ----
     /// Candidates are the vertices within this many grid sides of the vertex.
     pub detect_radius_sides: f64,
+    /// trisearch, map making while driving: candidates within this many sides of where the
+    /// robot is (a room behind a narrow door at the end of a side passage is seen only in
+    /// passing, from farther than two sides).
+    pub drive_detect_radius_sides: f64,
     /// A ray counts as evidence for a candidate when it passes within this distance.
     pub evidence_width_m: f64,
     /// Rotation swept in place at a vertex to fill the gaps between transducers.
@@ -131,6 +135,7 @@ impl Params {
             naming_tol_m: 0.4,
             naming_tol_rad: 6f64.to_radians(),
             detect_radius_sides: 2.01,
+            drive_detect_radius_sides: 3.01,
             evidence_width_m: 0.3,
             scan_sweep_rad: 45f64.to_radians(),
             ray_memory_ticks: 40,

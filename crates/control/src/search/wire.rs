@@ -12,6 +12,7 @@
 //! Intent  0x34  anchor, target i,j (zigzag), cost in decimetres
 //! Targets 0x35  n, n × target id
 //! Walled  0x36  anchor, n, n × vertex i,j (zigzag)
+//! Struck  0x37  anchor, n, n × vertex i,j (zigzag)
 //! ```
 
 use trisearch_lattice::codec::varint::{put_u64, take_u64, unzigzag, zigzag};
@@ -25,6 +26,7 @@ const KIND_DIGEST: u8 = 0x33;
 const KIND_INTENT: u8 = 0x34;
 const KIND_TARGETS: u8 = 0x35;
 const KIND_WALLED: u8 = 0x36;
+const KIND_STRUCK: u8 = 0x37;
 
 /// Bearings travel as i16 multiples of this (±3.2767 rad covers (−π, π]).
 const BEARING_UNIT_RAD: f64 = 1e-4;
@@ -100,11 +102,40 @@ pub enum Message {
         anchor: RobotId,
         vertices: Vec<VertexIndex>,
     },
+    /// trisearch: vertices whose retry failed away from them once (a grow-only set; a
+    /// second failure walls them). See `verdicts`.
+    Struck {
+        anchor: RobotId,
+        vertices: Vec<VertexIndex>,
+    },
 }
 
 fn put_index(out: &mut Vec<u8>, idx: VertexIndex) {
     put_u64(out, zigzag(i64::from(idx.i)));
     put_u64(out, zigzag(i64::from(idx.j)));
+}
+
+/// anchor, n, n × vertex: the body of the vertex-set messages.
+fn put_vertex_set(out: &mut Vec<u8>, anchor: RobotId, vertices: &[VertexIndex]) {
+    put_u64(out, u64::from(anchor));
+    put_u64(out, vertices.len() as u64);
+    for v in vertices {
+        put_index(out, *v);
+    }
+}
+
+fn take_vertex_set(bytes: &[u8], pos: &mut usize) -> Option<(RobotId, Vec<VertexIndex>)> {
+    let anchor = take_u32(bytes, pos)?;
+    let n = take_u64(bytes, pos).ok()?;
+    // Each vertex takes at least 2 bytes: bound the allocation by the input.
+    let n = usize::try_from(n)
+        .ok()
+        .filter(|&n| n <= (bytes.len() - *pos) / 2)?;
+    let mut vertices = Vec::with_capacity(n);
+    for _ in 0..n {
+        vertices.push(take_index(bytes, pos)?);
+    }
+    Some((anchor, vertices))
 }
 
 fn take_index(bytes: &[u8], pos: &mut usize) -> Option<VertexIndex> {
@@ -201,11 +232,11 @@ impl Message {
             }
             Message::Walled { anchor, vertices } => {
                 out.push(KIND_WALLED);
-                put_u64(&mut out, u64::from(*anchor));
-                put_u64(&mut out, vertices.len() as u64);
-                for v in vertices {
-                    put_index(&mut out, *v);
-                }
+                put_vertex_set(&mut out, *anchor, vertices);
+            }
+            Message::Struck { anchor, vertices } => {
+                out.push(KIND_STRUCK);
+                put_vertex_set(&mut out, *anchor, vertices);
             }
         }
         out
@@ -304,17 +335,12 @@ impl Message {
                 Message::Targets { ids }
             }
             KIND_WALLED => {
-                let anchor = take_u32(bytes, &mut pos)?;
-                let n = take_u64(bytes, &mut pos).ok()?;
-                // Each vertex takes at least 2 bytes: bound the allocation by the input.
-                let n = usize::try_from(n)
-                    .ok()
-                    .filter(|&n| n <= (bytes.len() - pos) / 2)?;
-                let mut vertices = Vec::with_capacity(n);
-                for _ in 0..n {
-                    vertices.push(take_index(bytes, &mut pos)?);
-                }
+                let (anchor, vertices) = take_vertex_set(bytes, &mut pos)?;
                 Message::Walled { anchor, vertices }
+            }
+            KIND_STRUCK => {
+                let (anchor, vertices) = take_vertex_set(bytes, &mut pos)?;
+                Message::Struck { anchor, vertices }
             }
             _ => return None,
         };
@@ -369,6 +395,10 @@ mod tests {
             Message::Walled {
                 anchor: 1,
                 vertices: vec![VertexIndex::new(-3, 4), VertexIndex::new(70, -1)],
+            },
+            Message::Struck {
+                anchor: 3,
+                vertices: vec![VertexIndex::new(2, -9)],
             },
         ];
         for message in messages {
