@@ -222,6 +222,15 @@ fn split_team_world(dir: &Path) -> PathBuf {
     write_world(dir, &world)
 }
 
+/// Runs `check` on the world `make` writes into a fresh temporary directory (removed
+/// afterwards).
+fn with_world(tag: &str, make: fn(&Path) -> PathBuf, check: impl Fn(&Path)) {
+    let dir = std::env::temp_dir().join(format!("trisearch-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
+    check(&make(&dir));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// Writes a world made in code to `dir`/<its name>.json.
 fn write_world(dir: &Path, world: &Value) -> PathBuf {
     let name = world["name"].as_str().unwrap_or("world");
@@ -232,26 +241,24 @@ fn write_world(dir: &Path, world: &Value) -> PathBuf {
 
 #[test]
 fn a_team_split_beyond_range_reports_several_grids_and_ends() {
-    let dir = std::env::temp_dir().join(format!("trisearch-split-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
-    let world = split_team_world(&dir);
-    for algorithm in ALGORITHMS {
-        let summary = run_json(&world, &["--algorithm", algorithm]);
-        let grids = summary["grids"].as_u64().unwrap_or(0);
-        assert!(
-            grids >= 2,
-            "{algorithm}: two separated groups, one grid? {summary}"
-        );
-        assert!(
-            summary["consensus_time_s"].as_f64().is_some(),
-            "{algorithm}: every robot ends stage 1 by itself: {summary}"
-        );
-        assert!(
-            summary["sim_time_s"].as_f64() <= Some(600.0),
-            "{algorithm}: {summary}"
-        );
-    }
-    let _ = std::fs::remove_dir_all(&dir);
+    with_world("split", split_team_world, |world| {
+        for algorithm in ALGORITHMS {
+            let summary = run_json(world, &["--algorithm", algorithm]);
+            let grids = summary["grids"].as_u64().unwrap_or(0);
+            assert!(
+                grids >= 2,
+                "{algorithm}: two separated groups, one grid? {summary}"
+            );
+            assert!(
+                summary["consensus_time_s"].as_f64().is_some(),
+                "{algorithm}: every robot ends stage 1 by itself: {summary}"
+            );
+            assert!(
+                summary["sim_time_s"].as_f64() <= Some(600.0),
+                "{algorithm}: {summary}"
+            );
+        }
+    });
 }
 
 /// Two 8 m × 8 m rooms joined by a 1 m door, grid side 1.5 m: no lattice edge needs to
@@ -276,22 +283,73 @@ fn two_rooms_world(dir: &Path) -> PathBuf {
 
 #[test]
 fn trisearch_covers_a_room_behind_a_door_narrower_than_a_grid_side() {
-    let dir = std::env::temp_dir().join(format!("trisearch-door-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
-    let world = two_rooms_world(&dir);
-    for seed in 1..=5 {
-        let seed_text = seed.to_string();
-        let summary = run_json(&world, &["--seed", &seed_text]);
-        let context = format!("seed {seed}: {summary}");
-        // The left room alone holds about 25 vertices with the ground truth's clearance;
-        // the set must include the right room's.
-        assert!(summary["vertices_total"].as_u64() >= Some(40), "{context}");
-        assert_eq!(summary["outcome"], "complete", "{context}");
-        assert_eq!(
-            summary["vertex_coverage"].as_f64(),
-            Some(1.0),
-            "every vertex of both rooms: {context}"
-        );
-    }
-    let _ = std::fs::remove_dir_all(&dir);
+    with_world("door", two_rooms_world, |world| {
+        for seed in 1..=5 {
+            let seed_text = seed.to_string();
+            let summary = run_json(world, &["--seed", &seed_text]);
+            let context = format!("seed {seed}: {summary}");
+            // The left room alone holds about 25 vertices with the ground truth's clearance;
+            // the set must include the right room's.
+            assert!(summary["vertices_total"].as_u64() >= Some(40), "{context}");
+            assert_eq!(summary["outcome"], "complete", "{context}");
+            assert_eq!(
+                summary["vertex_coverage"].as_f64(),
+                Some(1.0),
+                "every vertex of both rooms: {context}"
+            );
+        }
+    });
+}
+
+/// One robot in a 14 m × 10 m room, grid side 2 m, sensing range 1.15 m (just under the
+/// lattice's circumradius r/√3 = 1.155 m, as in paper-targets), five targets at the centres
+/// of lattice triangles: no vertex is within range of them, so standing on every vertex
+/// finds only those the robot happened to pass on the way.
+fn triangle_centre_targets_world(dir: &Path) -> PathBuf {
+    let (side, sqrt3) = (2.0, 3f64.sqrt());
+    // The robot starts at (3, 3) heading along x: alone, its grid is its start pose.
+    let vertex = |i: f64, j: f64| {
+        (
+            3.0 + side * i + 0.5 * side * j,
+            3.0 + 0.5 * sqrt3 * side * j,
+        )
+    };
+    let centre = |corners: [(f64, f64); 3]| {
+        let [a, b, c] = corners.map(|(i, j)| vertex(i, j));
+        [(a.0 + b.0 + c.0) / 3.0, (a.1 + b.1 + c.1) / 3.0]
+    };
+    let targets = [
+        centre([(1.0, 1.0), (2.0, 1.0), (1.0, 2.0)]),
+        centre([(2.0, 2.0), (3.0, 2.0), (3.0, 1.0)]),
+        centre([(-1.0, 3.0), (0.0, 3.0), (-1.0, 4.0)]),
+        centre([(3.0, 1.0), (4.0, 1.0), (4.0, 0.0)]),
+        centre([(0.0, 2.0), (1.0, 2.0), (1.0, 1.0)]),
+    ];
+    let world = serde_json::json!({
+        "name": "triangle-centre-targets",
+        "description": "targets at lattice triangle centres, out of range of every vertex",
+        "region": [[0, 0], [14, 0], [14, 10], [0, 10]],
+        "robots": {"poses": [[3, 3, 0]]},
+        "targets": targets,
+        "mission": "targets",
+        "grid_side_m": side,
+        "sensing_range_m": 1.15,
+        "comm_range_m": 10.0,
+        "time_limit_s": 1800
+    });
+    write_world(dir, &world)
+}
+
+#[test]
+fn trisearch_finds_targets_at_triangle_centres_by_sweeping_the_edges() {
+    with_world("centres", triangle_centre_targets_world, |world| {
+        for seed in 1..=3 {
+            let seed_text = seed.to_string();
+            let summary = run_json(world, &["--seed", &seed_text]);
+            let context = format!("seed {seed}: {summary}");
+            assert_eq!(summary["outcome"], "targets_found", "{context}");
+            assert_eq!(summary["targets_found"], 5, "{context}");
+            assert!(summary["sim_time_s"].as_f64() < Some(1800.0), "{context}");
+        }
+    });
 }

@@ -135,6 +135,9 @@ enum Purpose {
     /// trisearch: stand again on a vertex of the own visits that the grid has since moved
     /// away from.
     Revisit,
+    /// trisearch, targets mission, every vertex visited and a target still missing: drive
+    /// along the lattice edge from `from` to a neighbour (see `Search::sweep_edge`).
+    Sweep { from: VertexIndex },
 }
 
 /// How close a trip has come to its target: the shortest way left (metres) any re-plan of
@@ -143,6 +146,11 @@ enum Purpose {
 struct Progress {
     best_m: f64,
     tick: u64,
+}
+
+/// A lattice edge as a key, lower end first.
+fn edge(a: VertexIndex, b: VertexIndex) -> (VertexIndex, VertexIndex) {
+    if a <= b { (a, b) } else { (b, a) }
 }
 
 /// The search controller of one robot.
@@ -184,6 +192,9 @@ pub struct Search {
     calibration: calibration::ScaleCalibration,
     /// trisearch: where the robot stood for its own visits, and the ones it owes again.
     own_visits: revisit::OwnVisits,
+    /// trisearch, targets mission: the lattice edges this robot has swept (lower end
+    /// first).
+    swept: BTreeSet<(VertexIndex, VertexIndex)>,
     map: TopoMap,
     sharer: Sharer,
     claims: Claims,
@@ -254,6 +265,7 @@ impl Search {
             mapper: Mapper::default(),
             nav: NavMap::new(context.radius_m),
             own_visits: revisit::OwnVisits::default(),
+            swept: BTreeSet::new(),
             calibration: calibration::ScaleCalibration::new(
                 context.radius_m,
                 context.sonar_max_range_m,
@@ -407,6 +419,7 @@ impl Search {
         self.my_claim = None;
         self.pending.clear();
         self.give_ups.clear();
+        self.swept.clear();
         match adoption {
             naming::Adoption::Renamed(rename) => {
                 self.verdicts.renamed(&rename);
@@ -899,6 +912,28 @@ impl Search {
         self.mapper.clearance_of_segment(p, p, need_m) < need_m
     }
 
+    /// trisearch, targets mission, once every vertex is visited and a target is still
+    /// missing: the next lattice edge to drive along from `at`. The sensing range is at
+    /// most the lattice's circumradius (r/√3), so a target at the centre of a triangle is
+    /// just out of range from corners stood on within the arrival tolerance; an edge passes
+    /// r/(2√3) from the centres of both triangles beside it. An edge to a visited neighbour
+    /// this robot has not swept yet, the least recently visited neighbour first; when every
+    /// edge at `at` is swept, the least recently visited neighbour (the walk goes on to
+    /// edges not swept elsewhere).
+    fn sweep_edge(&self, at: VertexIndex) -> Option<VertexIndex> {
+        at.neighbours()
+            .into_iter()
+            .filter(|n| {
+                self.map.state(*n) == Some(VertexState::Visited)
+                    && !self.claims.claimed(*n)
+                    && !self.verdicts.is_walled(*n)
+            })
+            .min_by_key(|n| {
+                let last = self.map.get(*n).and_then(|r| r.last_visit_tick);
+                (self.swept.contains(&edge(at, *n)), last, *n)
+            })
+    }
+
     /// Close enough to `target` for the own sonar hits around it to be dense: what goes
     /// wrong here is about the vertex, not the way to it.
     fn near_target(&self, target: VertexIndex, here: Point2<f64>) -> bool {
@@ -1007,6 +1042,15 @@ impl Search {
                 self.open_work = open.len();
             }
         }
+        if plan.is_none()
+            && coordinate
+            && self.mission == MissionKind::Targets
+            && self.targets.len() < self.targets_total as usize
+            && let Some(to) = self.sweep_edge(at)
+        {
+            plan = Some(self.plan_to(here, to));
+            purpose = Purpose::Sweep { from: at };
+        }
         self.mode = match plan {
             Some(plan) => {
                 // A look heads for a visited vertex: nothing to claim.
@@ -1107,6 +1151,7 @@ impl Search {
                     Purpose::Retry => self.map.state(target) != Some(VertexState::Visited),
                     Purpose::Look(v) => !self.map.contains(v),
                     Purpose::Revisit => self.own_visits.owes(target),
+                    Purpose::Sweep { .. } => true,
                 };
                 let beaten = self.is_trisearch()
                     && self
@@ -1124,6 +1169,14 @@ impl Search {
                     && self.known_blocked(target);
                 if walled && purpose == Purpose::Revisit {
                     self.own_visits.forgive(target);
+                    self.choose_next(obs);
+                    return Command::STOP;
+                }
+                if let Purpose::Sweep { from } = purpose
+                    && (walled || tick > started_tick + budget_ticks)
+                {
+                    // Nothing to give up for the team: that edge is done with.
+                    self.swept.insert(edge(from, target));
                     self.choose_next(obs);
                     return Command::STOP;
                 }
@@ -1171,6 +1224,9 @@ impl Search {
                 if to_target_m <= self.arrival_m
                     || (to_target_m <= TIGHT_ARRIVAL_SIDES * self.side_m && self.tight(target))
                 {
+                    if let Purpose::Sweep { from } = purpose {
+                        self.swept.insert(edge(from, target));
+                    }
                     self.arrive(target, obs);
                     return Command::STOP;
                 }
