@@ -82,6 +82,9 @@ const ALIGN_SETTLE_TICKS: u64 = 200;
 /// given up like an ET.
 const PROGRESS_STEP_M: f64 = 0.5;
 const STALL_TICKS: u64 = 300;
+/// trisearch: a struck vertex (a retry failed away from it) is retried again only by a
+/// robot within this many sides of it.
+const STRUCK_RETRY_SIDES: f64 = 4.0;
 /// trisearch: ticks between checks of the own visits against the (aligning) grid.
 const REVISIT_CHECK_TICKS: u64 = 20;
 /// trisearch: ticks between map makings while driving.
@@ -1008,6 +1011,9 @@ impl Search {
                 give_ups.get(&v).copied().unwrap_or(0) >= planner::GIVE_UP_ATTEMPTS
                     || (coordinate && claims.claimed(v))
                     || self.verdicts.is_walled(v)
+                    || (self.verdicts.is_struck(v)
+                        && self.grid.distance_to_vertex_m(here, v)
+                            > STRUCK_RETRY_SIDES * self.side_m)
                     || self.known_blocked(v)
             };
             let rule = GoalRule {

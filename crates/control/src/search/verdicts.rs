@@ -32,6 +32,10 @@ impl Verdicts {
         self.walled.contains(&v)
     }
 
+    pub fn is_struck(&self, v: VertexIndex) -> bool {
+        self.struck.contains(&v)
+    }
+
     pub fn wall(&mut self, v: VertexIndex) {
         self.walled.insert(v);
     }
