@@ -7,8 +7,8 @@
 //!   it. Nobody retries it.
 //! - *struck*: a retry failed away from the vertex (wedged in a narrow door on the way, a
 //!   detour round walls nobody had seen). That says more about the way from where that
-//!   robot was than about the vertex, so others may still retry it; a second such failure,
-//!   by anyone, walls it. This bounds what a falsely detected vertex (seen through gaps
+//!   robot was than about the vertex, so others nearby may still retry it; a second such
+//!   failure, by anyone, walls it. This bounds what a falsely detected vertex (seen through gaps
 //!   between sparse hits, just outside a wall) costs the team to two failed retries.
 
 use std::collections::BTreeSet;
@@ -131,7 +131,9 @@ mod tests {
     #[test]
     fn a_second_strike_walls_a_vertex() {
         let mut verdicts = Verdicts::default();
+        assert!(!verdicts.is_struck(v(1, 2)));
         verdicts.strike(v(1, 2));
+        assert!(verdicts.is_struck(v(1, 2)));
         assert!(
             !verdicts.is_walled(v(1, 2)),
             "one failure away from it is not enough"
