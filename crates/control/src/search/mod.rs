@@ -906,13 +906,18 @@ impl Search {
     /// Whether the own sonar hits put a wall within the margin of vertex `v` (less a
     /// little for the noise).
     fn known_blocked(&self, v: VertexIndex) -> bool {
-        let p = self.grid.point(v);
         let need_m = if self.is_trisearch() {
             self.limits.radius_m - WALLED_INSIDE_M
         } else {
             self.margin_m - BLOCKED_SLACK_M
         };
-        self.mapper.clearance_of_segment(p, p, need_m) < need_m
+        self.hits_within(v, need_m)
+    }
+
+    /// Whether an own sonar hit lies within `distance_m` of vertex `v`.
+    fn hits_within(&self, v: VertexIndex, distance_m: f64) -> bool {
+        let p = self.grid.point(v);
+        self.mapper.clearance_of_segment(p, p, distance_m) < distance_m
     }
 
     /// trisearch, targets mission, once every vertex is visited and a target is still
@@ -937,6 +942,55 @@ impl Search {
             })
     }
 
+    /// A trip ends without arriving: `walled` (the own hits show a wall where the robot
+    /// would stand), else over its budget (ET, also the foreseen ET and stall rules, which
+    /// set the budget to 0).
+    fn leave_trip(
+        &mut self,
+        purpose: Purpose,
+        target: VertexIndex,
+        here: Point2<f64>,
+        tick: u64,
+        walled: bool,
+    ) {
+        match purpose {
+            // The look place was not reached: that counts as a look. (Never walled: a
+            // look heads for a visited vertex.)
+            Purpose::Look(v) => self.pending.unsettled(v, target),
+            // It was stood on once; no give-up for the team.
+            Purpose::Revisit => self.own_visits.forgive(target),
+            // Nothing to give up for the team: that edge is done with.
+            Purpose::Sweep { from } => {
+                self.swept.insert(edge(from, target));
+            }
+            Purpose::Visit | Purpose::Retry if walled => {
+                self.map.give_up(target, tick);
+                self.give_ups.insert(target, planner::GIVE_UP_ATTEMPTS);
+                if self.is_trisearch() {
+                    self.verdicts.wall(target);
+                }
+            }
+            Purpose::Visit | Purpose::Retry => {
+                // ET (Sect. 4.1): the trip took too long; leave the vertex and say so.
+                self.map.give_up(target, tick);
+                *self.give_ups.entry(target).or_insert(0) += 1;
+                // trisearch: a retry that fails next to the vertex settles it for the team
+                // (each robot retrying every give-up made the end of a search last as long
+                // as the search itself); one that fails away from it strikes it, and the
+                // second strike settles it (see `verdicts`). A robot strikes a vertex once:
+                // the second strike comes from another robot, on another way.
+                if purpose == Purpose::Retry && self.is_trisearch() {
+                    if self.near_target(target, here) {
+                        self.verdicts.wall(target);
+                    } else {
+                        self.verdicts.strike(target);
+                        self.give_ups.insert(target, planner::GIVE_UP_ATTEMPTS);
+                    }
+                }
+            }
+        }
+    }
+
     /// Close enough to `target` for the own sonar hits around it to be dense: what goes
     /// wrong here is about the vertex, not the way to it.
     fn near_target(&self, target: VertexIndex, here: Point2<f64>) -> bool {
@@ -948,9 +1002,7 @@ impl Search {
         if !self.is_trisearch() {
             return false;
         }
-        let p = self.grid.point(v);
-        let need_m = self.limits.radius_m + TIGHT_EXTRA_M;
-        self.mapper.clearance_of_segment(p, p, need_m) < need_m
+        self.hits_within(v, self.limits.radius_m + TIGHT_EXTRA_M)
     }
 
     /// The way to `to` on the raster (trisearch) or the straight line (paper), as a plan.
@@ -1173,55 +1225,8 @@ impl Search {
                 let walled = !matches!(purpose, Purpose::Look(_))
                     && self.near_target(target, here)
                     && self.known_blocked(target);
-                if walled && purpose == Purpose::Revisit {
-                    self.own_visits.forgive(target);
-                    self.choose_next(obs);
-                    return Command::STOP;
-                }
-                if let Purpose::Sweep { from } = purpose
-                    && (walled || tick > started_tick + budget_ticks)
-                {
-                    // Nothing to give up for the team: that edge is done with.
-                    self.swept.insert(edge(from, target));
-                    self.choose_next(obs);
-                    return Command::STOP;
-                }
-                if walled {
-                    self.map.give_up(target, tick);
-                    self.give_ups.insert(target, planner::GIVE_UP_ATTEMPTS);
-                    if self.is_trisearch() {
-                        self.verdicts.wall(target);
-                    }
-                    self.choose_next(obs);
-                    return Command::STOP;
-                }
-                if tick > started_tick + budget_ticks {
-                    if let Purpose::Look(v) = purpose {
-                        // The look place was not reached: that counts as a look.
-                        self.pending.unsettled(v, target);
-                    } else if purpose == Purpose::Revisit {
-                        // It was stood on once; no give-up for the team.
-                        self.own_visits.forgive(target);
-                    } else {
-                        // ET (Sect. 4.1): the trip took too long; leave the vertex and say
-                        // so.
-                        self.map.give_up(target, tick);
-                        *self.give_ups.entry(target).or_insert(0) += 1;
-                        // trisearch: a retry that fails next to the vertex settles it for
-                        // the team (each robot retrying every give-up made the end of a
-                        // search last as long as the search itself); one that fails away
-                        // from it strikes it, and the second strike settles it (see
-                        // `verdicts`). A robot strikes a vertex once: the second strike
-                        // comes from another robot, on another way.
-                        if purpose == Purpose::Retry && self.is_trisearch() {
-                            if self.near_target(target, here) {
-                                self.verdicts.wall(target);
-                            } else {
-                                self.verdicts.strike(target);
-                                self.give_ups.insert(target, planner::GIVE_UP_ATTEMPTS);
-                            }
-                        }
-                    }
+                if walled || tick > started_tick + budget_ticks {
+                    self.leave_trip(purpose, target, here, tick, walled);
                     self.choose_next(obs);
                     return Command::STOP;
                 }
