@@ -101,6 +101,10 @@ const WALLED_INSIDE_M: f64 = 0.05;
 /// the robot stands on it from as close as it gets, within this fraction of a side.
 const TIGHT_EXTRA_M: f64 = 0.1;
 const TIGHT_ARRIVAL_SIDES: f64 = 0.125;
+/// trisearch: a hit this close to the straight line between a robot and a vertex puts a
+/// wall between them (the hits along a wall face seen from a side away lie a few
+/// centimetres apart; the vertex itself keeps the margin from every hit).
+const SIGHT_CLEARANCE_M: f64 = 0.2;
 
 #[derive(Debug, Clone)]
 enum Mode {
@@ -980,7 +984,7 @@ impl Search {
                 // second strike settles it (see `verdicts`). A robot strikes a vertex once:
                 // the second strike comes from another robot, on another way.
                 if purpose == Purpose::Retry && self.is_trisearch() {
-                    if self.near_target(target, here) {
+                    if self.near_target(target, here) && self.in_sight(target, here) {
                         self.verdicts.wall(target);
                     } else {
                         self.verdicts.strike(target);
@@ -995,6 +999,16 @@ impl Search {
     /// wrong here is about the vertex, not the way to it.
     fn near_target(&self, target: VertexIndex, here: Point2<f64>) -> bool {
         (self.grid.point(target) - here).norm() < 2.0 * self.margin_m + 1.0
+    }
+
+    /// No own sonar hit lies near the straight line from `here` to `target`: no wall
+    /// between them. A retry that failed next to its vertex but behind a wall says nothing
+    /// about the vertex (hospital, 15 robots, seed 9: a robot in the room next door, 1.6 m
+    /// from the vertex through a 0.4 m wall, walled a vertex the team could reach).
+    fn in_sight(&self, target: VertexIndex, here: Point2<f64>) -> bool {
+        self.mapper
+            .clearance_of_segment(here, self.grid.point(target), SIGHT_CLEARANCE_M)
+            >= SIGHT_CLEARANCE_M
     }
 
     /// trisearch: the own hits leave the robot little room on `v` (it gets only so close).
