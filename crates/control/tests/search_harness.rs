@@ -273,6 +273,64 @@ fn alignment_hops_count_the_way_to_the_anchor() {
     assert_eq!(hops, [Some(0), Some(3), Some(1), Some(2)]);
 }
 
+/// A robot that ended stage 1 alone can be on a lattice that matches the team's names at
+/// the neighbour it meets and is degrees off where the robot is (robot 1 below: 5.5° off,
+/// robot 0 on a vertex of its lattice, 0.77 m off at its own vertex, more than stage-2
+/// alignment closes). trisearch takes the neighbour's lattice then, so that every vertex
+/// named the same is the same place; before, robot 1 kept its own lattice all run.
+#[test]
+fn a_lone_robot_degrees_off_takes_the_lattice_of_the_naming_it_adopts() {
+    let turn_rad = 5.5f64.to_radians();
+    let far_m = 8.0; // four sides along robot 1's heading: robot 0 is on its lattice
+    let mut team = Team::new(
+        &[
+            (0.0, 0.0, 0.0),
+            (far_m * turn_rad.cos(), far_m * turn_rad.sin(), turn_rad),
+        ],
+        Variant::Trisearch,
+        MissionKind::Explore,
+        vec![],
+    );
+    // No packets until both have ended stage 1 alone.
+    let mut tick = 0u64;
+    while (0..2).any(|id| team.robots[id].telemetry().consensus_done_tick.is_none()) {
+        team.step(&|_, _| false);
+        tick += 1;
+        assert!(tick < 400, "stage 1 alone did not end");
+    }
+    let alone = team.world_grid(1).expect("stage 1 over");
+    let team_grid = team.world_grid(0).expect("stage 1 over");
+    assert!(
+        !alone.same_lattice(&team_grid, 0.1, 1f64.to_radians()),
+        "the setup has robot 1 on another lattice"
+    );
+    // From the moment robot 1 takes robot 0's naming (it needs a few frame samples first)
+    // and for the rest of the run, its vertices are where robot 0 has them: a 5.5° twist
+    // would put them 2 m apart 20 m out.
+    let mut adopted_tick = None;
+    for tick in 0..300 {
+        team.step(&everyone);
+        if team.robots[1].anchor() != 0 {
+            continue;
+        }
+        adopted_tick.get_or_insert(tick);
+        let grid = team.world_grid(1).expect("stage 1 over");
+        assert!(
+            grid.same_lattice(&team_grid, 0.1, 0.5f64.to_radians()),
+            "tick {tick}: robot 1 on a lattice off the team's: {grid:?} against {team_grid:?}"
+        );
+        for p in [Point2::new(20.0, 5.0), Point2::new(-10.0, 15.0)] {
+            let v = team_grid.nearest_vertex(p);
+            let gap_m = (grid.point(v) - team_grid.point(v)).norm();
+            assert!(gap_m < 0.2, "tick {tick}: vertex {v:?} {gap_m:.2} m apart");
+        }
+    }
+    assert!(
+        adopted_tick.is_some(),
+        "robot 1 never took robot 0's naming"
+    );
+}
+
 #[test]
 fn the_targets_mission_finishes_when_every_target_is_known() {
     let mut team = Team::new(

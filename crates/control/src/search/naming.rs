@@ -6,7 +6,10 @@
 //! angle snap to the own lattice, so measurement errors below r/2 and 30° do not change
 //! names) and renames its map ([`TopoMap::reindexed`]). If the neighbour's lattice is a
 //! different one (a robot that finished stage 1 alone), the robot adopts that lattice and
-//! starts its map afresh: its old vertex names mean nothing on the new lattice.
+//! starts its map afresh: its old vertex names mean nothing on the new lattice. trisearch
+//! also takes the neighbour's lattice as a new one when it matches at the neighbour but is
+//! off where the robot is by more than stage-2 alignment would close (see
+//! `ADOPT_GAP_FRACTION`).
 
 use trisearch_lattice::{Grid, IndexMap, TopoMap, VertexIndex, normalize_angle};
 
@@ -21,16 +24,19 @@ pub enum Adoption {
     NewLattice,
 }
 
-/// Adopts `neighbour`'s naming into `grid` and `map`.
+/// Adopts `neighbour`'s naming into `grid` and `map`. `keep_own` says whether the own
+/// lattice may be kept when it is the neighbour's within the tolerances at the neighbour's
+/// origin; when false the neighbour's lattice is taken as a new one.
 pub fn adopt(
     grid: &mut Grid,
     map: &mut TopoMap,
     neighbour: &Neighbour,
     tol_m: f64,
     tol_rad: f64,
+    keep_own: bool,
 ) -> Adoption {
     let theirs = neighbour.grid_in_my_frame();
-    if grid.same_lattice(&theirs, tol_m, tol_rad) {
+    if keep_own && grid.same_lattice(&theirs, tol_m, tol_rad) {
         let (snapped, rename) = grid.reexpressed_near(theirs.origin, theirs.angle_rad);
         // `snapped` names the neighbour's origin vertex (0, 0); it should be `origin_name`.
         let name = neighbour.origin_name;
