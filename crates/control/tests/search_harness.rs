@@ -274,10 +274,11 @@ fn alignment_hops_count_the_way_to_the_anchor() {
 }
 
 /// A robot that ended stage 1 alone can be on a lattice that matches the team's names at
-/// the neighbour it meets and is degrees off where the robot is (robot 1 below: 5.5° off,
-/// robot 0 on a vertex of its lattice, 0.77 m off at its own vertex, more than stage-2
-/// alignment closes). trisearch takes the neighbour's lattice then, so that every vertex
-/// named the same is the same place; before, robot 1 kept its own lattice all run.
+/// the neighbour it meets and is degrees off (robot 1 below: 5.5° off, robot 0 on a vertex
+/// of its lattice). An angle gap grows with the distance, and stage-2 alignment closes
+/// only small gaps; trisearch takes the neighbour's lattice then, so that every vertex
+/// named the same is the same place. Before, robot 1 kept its own lattice, and in the cave
+/// (14 robots, seed 7) such a robot kept it all run.
 #[test]
 fn a_lone_robot_degrees_off_takes_the_lattice_of_the_naming_it_adopts() {
     let turn_rad = 5.5f64.to_radians();

@@ -69,17 +69,10 @@ const ALIGN_WEIGHT: f64 = 0.1;
 /// angle 30 m from the origin) and must still be pulled in; names stay the same as long as
 /// the gap is below half a side.
 const ALIGN_TOL_SIDES: f64 = 0.35;
-/// trisearch: a naming is adopted on the own lattice (frame-estimate noise must not move
-/// it) only when the neighbour's lattice is within this fraction of what stage-2 alignment
-/// closes, in angle and at the robot's vertex; beyond, the robot takes the neighbour's
-/// lattice as a new one and starts its map afresh. A robot that ended stage 1 apart from
-/// the team can be on a lattice that matches the team's names at the neighbour and is
-/// degrees off where the robot is (cave, 14 robots, seed 7: 5.5°, 0.77 m at the robot's
-/// vertex and 1.6 m later): the alignment never closed that gap, and the robot marked
-/// vertices visited a metre from where the team's grid has them. Keeping the names but
-/// taking the neighbour's geometry is no better: the own map's vertices, measured on the
-/// old lattice, land outside walls on the new one.
-const ADOPT_GAP_FRACTION: f64 = 0.5;
+/// trisearch: the largest angle gap, as a fraction of the alignment's (the naming
+/// tolerance), at which a robot adopting a naming keeps its own lattice (see
+/// `Search::maybe_adopt`). Robots of one stage-1 consensus agree within 1.5°.
+const ADOPT_ANGLE_FRACTION: f64 = 0.5;
 /// A neighbour counts towards the own alignment hops when heard within this many ticks
 /// (three stage-2 beacon periods at the default).
 const ALIGN_FRESH_TICKS: u64 = 30;
@@ -424,9 +417,20 @@ impl Search {
         let angle_gap_rad = lattice_angle_difference(theirs.angle_rad, self.grid.angle_rad);
         let near = self.grid.nearest_point(self.here);
         let origin_gap_m = (theirs.nearest_point(near) - near).norm();
+        // trisearch keeps the own lattice (frame-estimate noise must not move it) only when
+        // stage-2 alignment can close the gap near the robot and keep it closed; beyond, it
+        // takes the neighbour's lattice as a new one and starts its map afresh. A robot
+        // that ended stage 1 apart from the team can be on a lattice that matches the
+        // team's names at the neighbour and is degrees off (cave, 14 robots, seed 7: 5.5°,
+        // 0.77 m at its vertex, 1.6 m later): alignment never closed that, and the robot
+        // marked vertices visited a metre from where the team's grid has them. An angle
+        // gap grows with the distance from the neighbour's origin (3° is 0.7 m at 13 m),
+        // so the angle bound is half the alignment's. Keeping the names but taking the
+        // neighbour's geometry is no better: the own map's vertices, measured on the old
+        // lattice, land outside walls on the new one.
         let keep_own = !self.is_trisearch()
-            || (angle_gap_rad <= ADOPT_GAP_FRACTION * self.params.naming_tol_rad
-                && origin_gap_m <= ADOPT_GAP_FRACTION * ALIGN_TOL_SIDES * self.side_m);
+            || (angle_gap_rad <= ADOPT_ANGLE_FRACTION * self.params.naming_tol_rad
+                && origin_gap_m <= ALIGN_TOL_SIDES * self.side_m);
         let adoption = naming::adopt(
             &mut self.grid,
             &mut self.map,

@@ -8,8 +8,7 @@
 //! different one (a robot that finished stage 1 alone), the robot adopts that lattice and
 //! starts its map afresh: its old vertex names mean nothing on the new lattice. trisearch
 //! also takes the neighbour's lattice as a new one when it matches at the neighbour but is
-//! off where the robot is by more than stage-2 alignment would close (see
-//! `ADOPT_GAP_FRACTION`).
+//! off where the robot is by more than stage-2 alignment closes (`Search::maybe_adopt`).
 
 use trisearch_lattice::{Grid, IndexMap, TopoMap, VertexIndex, normalize_angle};
 
