@@ -7,7 +7,7 @@
 
 use std::path::{Path, PathBuf};
 
-use e2e_support::{all_worlds, run_trisearch, shipped_worlds_dir};
+use e2e_support::{all_worlds, external_worlds_dir, run_trisearch, shipped_worlds_dir};
 use serde_json::Value;
 
 const ALGORITHMS: [&str; 2] = ["trisearch", "paper"];
@@ -112,11 +112,11 @@ fn explore_covers_every_world_with_its_own_team() {
 
 /// Every (team size, seed, algorithm) combination on one world; panics listing every
 /// incomplete search.
-fn assert_explore_complete(world: &Path, team_sizes: &[u32], seeds: &[u64]) {
+fn assert_explore_complete(world: &Path, team_sizes: &[u32], seeds: &[u64], algorithms: &[&str]) {
     let mut problems = Vec::new();
     for &robots in team_sizes {
         for &seed in seeds {
-            for algorithm in ALGORITHMS {
+            for &algorithm in algorithms {
                 problems.extend(explore_problem(world, Some(robots), seed, algorithm));
             }
         }
@@ -131,13 +131,23 @@ fn assert_explore_complete(world: &Path, team_sizes: &[u32], seeds: &[u64]) {
 #[test]
 fn explore_covers_the_paper_area_for_teams_of_1_to_15() {
     let world = shipped_worlds_dir().join("paper-528.json");
-    assert_explore_complete(&world, &[1, 2, 4, 7, 10, 15], &[4, 5]);
+    assert_explore_complete(&world, &[1, 2, 4, 7, 10, 15], &[4, 5], &ALGORITHMS);
+}
+
+/// The external cave (a paper-sized world nobody here drew) with team sizes between the
+/// few the world-by-world test uses. 14 robots, seed 7 missed four vertices at 795f974: a
+/// robot that ended stage 1 apart kept a lattice 5.5° off the team's (docs/algorithm.md,
+/// item 25). `trisearch` only: `paper`'s cave figures are in docs/results.md.
+#[test]
+fn trisearch_covers_the_cave_with_teams_of_3_to_14() {
+    let world = external_worlds_dir().join("stage-cave.json");
+    assert_explore_complete(&world, &[3, 9, 14], &[7, 8], &["trisearch"]);
 }
 
 #[test]
 fn explore_covers_the_experiment_arena_with_1_to_3_robots() {
     let world = shipped_worlds_dir().join("experiment-16.json");
-    assert_explore_complete(&world, &[1, 2, 3], &[1, 2, 3, 4]);
+    assert_explore_complete(&world, &[1, 2, 3], &[1, 2, 3, 4], &ALGORITHMS);
 }
 
 #[test]
