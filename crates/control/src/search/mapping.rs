@@ -152,7 +152,7 @@ impl Mapper {
     }
 
     /// The distance from segment a–b to the nearest recorded hit, up to `limit_m`.
-    pub fn clearance_of_segment(&self, a: Point2<f64>, b: Point2<f64>, limit_m: f64) -> f64 {
+    fn clearance_of_segment(&self, a: Point2<f64>, b: Point2<f64>, limit_m: f64) -> f64 {
         let lo = Point2::new(a.x.min(b.x) - limit_m, a.y.min(b.y) - limit_m);
         let hi = Point2::new(a.x.max(b.x) + limit_m, a.y.max(b.y) + limit_m);
         let (c0, c1) = (cell_of(lo), cell_of(hi));
@@ -167,6 +167,11 @@ impl Mapper {
         best
     }
 
+    /// Whether a recorded hit lies within `distance_m` of segment a–b (a point when a = b).
+    pub fn hit_near_segment(&self, a: Point2<f64>, b: Point2<f64>, distance_m: f64) -> bool {
+        self.clearance_of_segment(a, b, distance_m) < distance_m
+    }
+
     /// The verdict on vertex `candidate` seen from a robot standing at `from`: the vertex
     /// needs `margin_m` from every hit, the segment to it `edge_margin_m`.
     pub fn verdict(
@@ -179,10 +184,10 @@ impl Mapper {
         evidence_width_m: f64,
     ) -> Verdict {
         let v = grid.point(candidate);
-        if self.clearance_of_segment(v, v, margin_m) < margin_m {
+        if self.hit_near_segment(v, v, margin_m) {
             return Verdict::Blocked;
         }
-        let occluded = self.clearance_of_segment(from, v, edge_margin_m) < edge_margin_m;
+        let occluded = self.hit_near_segment(from, v, edge_margin_m);
         let evidenced = self.rays.iter().any(|ray| {
             let d = v - ray.origin;
             let t = d.dot(&ray.direction);

@@ -940,7 +940,7 @@ impl Search {
     /// Whether an own sonar hit lies within `distance_m` of vertex `v`.
     fn hits_within(&self, v: VertexIndex, distance_m: f64) -> bool {
         let p = self.grid.point(v);
-        self.mapper.clearance_of_segment(p, p, distance_m) < distance_m
+        self.mapper.hit_near_segment(p, p, distance_m)
     }
 
     /// trisearch, targets mission, once every vertex is visited and a target is still
@@ -1025,9 +1025,9 @@ impl Search {
     /// about the vertex (hospital, 15 robots, seed 9: a robot in the room next door, 1.6 m
     /// from the vertex through a 0.4 m wall, walled a vertex the team could reach).
     fn in_sight(&self, target: VertexIndex, here: Point2<f64>) -> bool {
-        self.mapper
-            .clearance_of_segment(here, self.grid.point(target), SIGHT_CLEARANCE_M)
-            >= SIGHT_CLEARANCE_M
+        !self
+            .mapper
+            .hit_near_segment(here, self.grid.point(target), SIGHT_CLEARANCE_M)
     }
 
     /// trisearch: the own hits leave the robot little room on `v` (it gets only so close).
