@@ -24,10 +24,10 @@ use crate::recorder::Recorder;
 pub const VERTEX_CLEARANCE_M: f64 = 0.05;
 
 /// Two robots share a grid only when their lattices agree this well everywhere in the
-/// region's bounding box, metres: a few centimetres, well inside the visit tolerance (the
-/// robot's radius), so that a robot standing on a vertex of its own lattice also stands on
-/// the shared vertex, and a grid a quarter side off (the old 0.5 m) is a grid of its own.
-pub const SAME_GRID_TOLERANCE_M: f64 = 0.1;
+/// region's bounding box, metres: one cell of the reachability raster (the finest distance
+/// the ground truth resolves), so a grid a few centimetres off, let alone a quarter side
+/// (the old 0.5 m), is a grid of its own.
+pub const SAME_GRID_TOLERANCE_M: f64 = 0.05;
 
 /// A robot visited a vertex when its true centre came within its body radius of it: the
 /// vertex lay under the robot.
@@ -479,8 +479,10 @@ mod tests {
             2.0,
         );
         assert!(same_grid(&team, &renamed, min, max));
-        let nudged = Grid::new(Point::new(1.04, 1.03), 0.3, 2.0);
+        let nudged = Grid::new(Point::new(1.03, 1.02), 0.3, 2.0);
         assert!(same_grid(&team, &nudged, min, max));
+        let pushed = Grid::new(Point::new(1.06, 1.03), 0.3, 2.0);
+        assert!(!same_grid(&team, &pushed, min, max));
         // A quarter side off (the old tolerance) is another grid, and so is 0.3° off: it
         // agrees at the origin but is 0.19 m off at the far corner.
         let shifted = Grid::new(Point::new(1.39, 1.0), 0.3, 2.0);
