@@ -330,3 +330,31 @@ fn bench_reports_speed_and_memory() {
         assert!(report["peak_resident_mb"].as_f64() > Some(1.0), "{report}");
     }
 }
+
+#[test]
+fn a_reader_that_stops_early_ends_the_run_quietly() {
+    use std::io::Read;
+    use std::process::{Command, Stdio};
+    let world = e2e_support::shipped_worlds_dir().join("experiment-16.json");
+    for args in [
+        vec!["run", "--robots", "1"],
+        vec!["sweep", "--robots", "1", "--seeds", "1"],
+    ] {
+        let mut child = Command::new(e2e_support::trisearch_bin())
+            .args(&args)
+            .arg(&world)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap_or_else(|e| panic!("cannot start trisearch: {e}"));
+        // Close the read end before anything is written, like `trisearch run … | head -0`.
+        drop(child.stdout.take());
+        let mut stderr = String::new();
+        if let Some(mut err) = child.stderr.take() {
+            err.read_to_string(&mut stderr).unwrap_or_default();
+        }
+        let status = child.wait().unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(status.code(), Some(0), "{args:?}: {stderr}");
+        assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+    }
+}

@@ -8,7 +8,6 @@
 //! The worlds are generated: open squares with a few round obstacles, sized so every team
 //! has about 35 m² per robot, like three robots on the paper's 528 m².
 
-use std::process::ExitCode;
 use std::time::Instant;
 
 use trisearch_control::{ControllerContext, Observation, algorithm};
@@ -18,6 +17,7 @@ use trisearch_world::World;
 use trisearch_world::spec::{CircleSpec, ObstacleSpec, RobotsSpec, WorldFile};
 
 use crate::args::BenchArgs;
+use crate::failure::{Failure, emit_line};
 
 /// Free area per robot of the generated worlds, m².
 const AREA_PER_ROBOT_M2: f64 = 35.0;
@@ -72,38 +72,22 @@ pub struct BenchRow {
     pub handshake_us_per_robot: f64,
 }
 
-pub fn main(args: &BenchArgs) -> ExitCode {
-    let Some(wander) = algorithm("wander") else {
-        eprintln!("trisearch bench: the wander baseline is missing from this build");
-        return ExitCode::FAILURE;
-    };
+pub fn main(args: &BenchArgs) -> Result<(), Failure> {
+    let failed = |message: String| Failure::Failed(format!("trisearch bench: {message}"));
+    let wander = algorithm("wander")
+        .ok_or_else(|| failed("the wander baseline is missing from this build".into()))?;
     let mut rows = Vec::new();
     for &robots in &args.robots.0 {
-        let world = match bench_world(robots, 1) {
-            Ok(world) => world,
-            Err(message) => {
-                eprintln!("trisearch bench: cannot build the {robots}-robot world: {message}");
-                return ExitCode::from(2);
-            }
-        };
-        let mut world = world;
+        let mut world = bench_world(robots, 1).map_err(|message| {
+            Failure::BadInput(format!(
+                "trisearch bench: cannot build the {robots}-robot world: {message}"
+            ))
+        })?;
         world.time_limit_s = args.ticks as f64 * 0.1;
         let mut options = RunOptions::new(wander);
         options.arena.record_period_ticks = 10;
-        let report = match run(&world, &options) {
-            Ok(report) => report,
-            Err(error) => {
-                eprintln!("trisearch bench: run failed: {error}");
-                return ExitCode::FAILURE;
-            }
-        };
-        let handshake = match handshake_us_per_robot(&world, args.ticks) {
-            Ok(us) => us,
-            Err(error) => {
-                eprintln!("trisearch bench: {error}");
-                return ExitCode::FAILURE;
-            }
-        };
+        let report = run(&world, &options).map_err(|e| failed(format!("run failed: {e}")))?;
+        let handshake = handshake_us_per_robot(&world, args.ticks).map_err(failed)?;
         let ticks_per_s = report.ticks as f64 / report.wall_time_s.max(1e-9);
         rows.push(BenchRow {
             robots,
@@ -120,27 +104,32 @@ pub fn main(args: &BenchArgs) -> ExitCode {
     let peak_mb = peak_resident_mb();
     if args.json {
         let value = serde_json::json!({ "rows": rows, "peak_resident_mb": peak_mb });
-        println!("{value}");
-    } else {
-        println!("| robots | ticks | ticks/s | real time | ms/tick | handshake µs/robot/tick |");
-        println!("|---|---|---|---|---|---|");
-        for row in &rows {
-            println!(
-                "| {} | {} | {:.0} | {:.0}× | {:.2} | {:.2} |",
-                row.robots,
-                row.ticks,
-                row.ticks_per_s,
-                row.real_time_factor,
-                row.tick_ms,
-                row.handshake_us_per_robot
-            );
-        }
-        match peak_mb {
-            Some(mb) => println!("\npeak resident memory: {mb:.0} MB"),
-            None => println!("\npeak resident memory: not available on this system"),
-        }
+        return emit_line(&value.to_string());
     }
-    ExitCode::SUCCESS
+    emit_line(&table(&rows, peak_mb))
+}
+
+/// The human table of `trisearch bench`.
+fn table(rows: &[BenchRow], peak_mb: Option<f64>) -> String {
+    let mut out = String::from(
+        "| robots | ticks | ticks/s | real time | ms/tick | handshake µs/robot/tick |\n|---|---|---|---|---|---|\n",
+    );
+    for row in rows {
+        out.push_str(&format!(
+            "| {} | {} | {:.0} | {:.0}× | {:.2} | {:.2} |\n",
+            row.robots,
+            row.ticks,
+            row.ticks_per_s,
+            row.real_time_factor,
+            row.tick_ms,
+            row.handshake_us_per_robot
+        ));
+    }
+    match peak_mb {
+        Some(mb) => out.push_str(&format!("\npeak resident memory: {mb:.0} MB")),
+        None => out.push_str("\npeak resident memory: not available on this system"),
+    }
+    out
 }
 
 /// The lockstep handshake alone: `idle` controllers and empty observations, so what is

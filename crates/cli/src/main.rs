@@ -1,8 +1,10 @@
-//! The `trisearch` binary: one module per subcommand; this file only dispatches and turns
-//! outcomes into exit codes (0 success, 2 bad input, as clap does for bad flags).
+//! The `trisearch` binary: one module per subcommand, each returning a `Result`; this file
+//! only dispatches, and `failure::exit_code` prints the error and picks the exit code (0
+//! success, 2 bad input, as clap does for bad flags, 1 a run that could not be done).
 
 mod args;
 mod bench;
+mod failure;
 mod run;
 mod schema;
 mod summary;
@@ -17,11 +19,11 @@ use args::{Cli, Command};
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match cli.command {
+    failure::exit_code(match cli.command {
         Command::Validate(args) => validate::main(&args),
         Command::Schema => schema::main(),
         Command::Run(args) => run::main(&args),
         Command::Sweep(args) => sweep::main(&args),
         Command::Bench(args) => bench::main(&args),
-    }
+    })
 }

@@ -1,51 +1,39 @@
 //! `trisearch run WORLD`: simulate a world and print a summary (or, with `--json`, exactly
 //! one JSON object on stdout). Flags override the world file and are validated like it.
 
-use std::process::ExitCode;
-
 use trisearch_control::algorithm;
 use trisearch_sim::scheduler::{RunOptions, run};
 use trisearch_world::spec::LossSpec;
 
 use crate::args::RunArgs;
+use crate::failure::{Failure, emit_line};
 use crate::summary::Summary;
 
-pub fn main(args: &RunArgs) -> ExitCode {
-    let mut world = match trisearch_world::load_with(&args.world, &args.overrides.to_overrides()) {
-        Ok(world) => world,
-        Err(diagnostics) => {
-            eprintln!("{diagnostics}");
-            return ExitCode::from(2);
-        }
-    };
-    let Some(algorithm) = algorithm(&args.algorithm) else {
+pub fn main(args: &RunArgs) -> Result<(), Failure> {
+    let mut world = trisearch_world::load_with(&args.world, &args.overrides.to_overrides())
+        .map_err(|diagnostics| Failure::BadInput(diagnostics.to_string()))?;
+    let algorithm = algorithm(&args.algorithm).ok_or_else(|| {
         // clap already restricts the names; this only guards a registry change.
-        eprintln!("trisearch run: unknown algorithm `{}`", args.algorithm);
-        return ExitCode::from(2);
-    };
+        Failure::BadInput(format!(
+            "trisearch run: unknown algorithm `{}`",
+            args.algorithm
+        ))
+    })?;
     if let Some(probability) = args.loss {
         world.radio.loss = Some(LossSpec::Bernoulli { probability });
     }
     let mut options = RunOptions::new(algorithm);
     options.arena.record_period_ticks = 1;
-    let report = match run(&world, &options) {
-        Ok(report) => report,
-        Err(error) => {
-            eprintln!("trisearch run: {}: {error}", args.world.display());
-            return ExitCode::from(2);
-        }
-    };
+    let report = run(&world, &options).map_err(|error| {
+        Failure::BadInput(format!("trisearch run: {}: {error}", args.world.display()))
+    })?;
     let summary = Summary::new(&report, &world);
     if args.json {
-        match serde_json::to_string(&summary) {
-            Ok(text) => println!("{text}"),
-            Err(error) => {
-                eprintln!("trisearch run: cannot write the summary: {error}");
-                return ExitCode::FAILURE;
-            }
-        }
+        let text = serde_json::to_string(&summary).map_err(|error| {
+            Failure::Failed(format!("trisearch run: cannot write the summary: {error}"))
+        })?;
+        emit_line(&text)
     } else {
-        println!("{}", summary.human());
+        emit_line(&summary.human())
     }
-    ExitCode::SUCCESS
 }

@@ -1,9 +1,8 @@
 //! `trisearch schema`: the JSON Schema of the world-file format, as committed in
 //! docs/world.schema.json.
 
-use std::process::ExitCode;
+use crate::failure::{Failure, emit};
 
-pub fn main() -> ExitCode {
-    print!("{}", trisearch_world::json_schema_string());
-    ExitCode::SUCCESS
+pub fn main() -> Result<(), Failure> {
+    emit(&trisearch_world::json_schema_string())
 }

@@ -6,7 +6,6 @@
 //! results are sorted before printing, so the table does not depend on which run finished
 //! first.
 
-use std::process::ExitCode;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -16,6 +15,7 @@ use trisearch_world::spec::LossSpec;
 use trisearch_world::{Overrides, World};
 
 use crate::args::{SweepArgs, SweepFormat};
+use crate::failure::{Failure, emit_line};
 
 /// One run of the sweep, reduced to the figures the table needs.
 #[derive(Debug, Clone, serde::Serialize)]
@@ -70,30 +70,39 @@ struct Job {
     seed: u64,
 }
 
-pub fn main(args: &SweepArgs) -> ExitCode {
-    let mut algorithms = Vec::new();
-    for name in &args.algorithms {
-        match algorithm(name) {
-            Some(a) => algorithms.push(a),
-            None => {
-                eprintln!("trisearch sweep: unknown algorithm `{name}`");
-                return ExitCode::from(2);
-            }
-        }
-    }
-    if let Err(message) = check_size(args, algorithms.len()) {
-        eprintln!("trisearch sweep: {message}");
-        return ExitCode::from(2);
-    }
+pub fn main(args: &SweepArgs) -> Result<(), Failure> {
+    let bad = |message: String| Failure::BadInput(format!("trisearch sweep: {message}"));
+    let algorithms = args
+        .algorithms
+        .iter()
+        .map(|name| algorithm(name).ok_or_else(|| bad(format!("unknown algorithm `{name}`"))))
+        .collect::<Result<Vec<_>, _>>()?;
+    check_size(args, algorithms.len()).map_err(bad)?;
     // Validate every team size once up front, so a bad flag fails before hours of runs.
     for &robots in &args.robots.0 {
-        if let Err(diagnostics) = load(args, robots, args.first_seed) {
-            eprintln!("{diagnostics}");
-            return ExitCode::from(2);
-        }
+        load(args, robots, args.first_seed)
+            .map_err(|diagnostics| Failure::BadInput(diagnostics.to_string()))?;
     }
+    let mut runs = execute(args, &jobs(args, &algorithms))
+        .into_iter()
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(bad)?;
+    let order = |name: &str| args.algorithms.iter().position(|a| a == name);
+    runs.sort_by(|a, b| {
+        (order(a.algorithm), a.robots, a.seed).cmp(&(order(b.algorithm), b.robots, b.seed))
+    });
+    let text = match args.format {
+        SweepFormat::Markdown => markdown(&runs, &args.algorithms, &args.robots.0),
+        SweepFormat::Csv => csv(&runs),
+        SweepFormat::Json => serde_json::to_string(&runs).unwrap_or_default(),
+    };
+    emit_line(&text)
+}
+
+/// Every (algorithm, team size, seed) of the sweep, in that order.
+fn jobs(args: &SweepArgs, algorithms: &[&'static Algorithm]) -> Vec<Job> {
     let mut jobs = Vec::new();
-    for algorithm in &algorithms {
+    for &algorithm in algorithms {
         for &robots in &args.robots.0 {
             for k in 0..args.seeds {
                 jobs.push(Job {
@@ -104,22 +113,20 @@ pub fn main(args: &SweepArgs) -> ExitCode {
             }
         }
     }
+    jobs
+}
+
+/// Runs the jobs on `--jobs` worker threads, each taking the next job not yet taken; the
+/// results come back in the order the runs finished.
+fn execute(args: &SweepArgs, jobs: &[Job]) -> Vec<Result<SweepRun, String>> {
     let next = AtomicUsize::new(0);
     let results: Mutex<Vec<Result<SweepRun, String>>> = Mutex::new(Vec::new());
     let workers = args.jobs.clamp(1, crate::args::MAX_JOBS);
     std::thread::scope(|scope| {
         for _ in 0..workers {
             scope.spawn(|| {
-                loop {
-                    let index = next.fetch_add(1, Ordering::SeqCst);
-                    let Some(job) = jobs.get(index) else { break };
-                    let result = load(args, job.robots, job.seed)
-                        .map_err(|d| d.to_string())
-                        .and_then(|world| {
-                            run(&world, &RunOptions::new(job.algorithm))
-                                .map(|report| SweepRun::new(&report, job.robots))
-                                .map_err(|e| e.to_string())
-                        });
+                while let Some(job) = jobs.get(next.fetch_add(1, Ordering::SeqCst)) {
+                    let result = run_job(args, job);
                     if !args.quiet {
                         eprint!(".");
                     }
@@ -133,27 +140,14 @@ pub fn main(args: &SweepArgs) -> ExitCode {
     if !args.quiet {
         eprintln!();
     }
-    let mut runs = Vec::new();
-    for result in results.into_inner().unwrap_or_default() {
-        match result {
-            Ok(run) => runs.push(run),
-            Err(message) => {
-                eprintln!("trisearch sweep: {message}");
-                return ExitCode::from(2);
-            }
-        }
-    }
-    let order = |name: &str| args.algorithms.iter().position(|a| a == name);
-    runs.sort_by(|a, b| {
-        (order(a.algorithm), a.robots, a.seed).cmp(&(order(b.algorithm), b.robots, b.seed))
-    });
-    let text = match args.format {
-        SweepFormat::Markdown => markdown(&runs, &args.algorithms, &args.robots.0),
-        SweepFormat::Csv => csv(&runs),
-        SweepFormat::Json => serde_json::to_string(&runs).unwrap_or_default(),
-    };
-    println!("{text}");
-    ExitCode::SUCCESS
+    results.into_inner().unwrap_or_default()
+}
+
+fn run_job(args: &SweepArgs, job: &Job) -> Result<SweepRun, String> {
+    let world = load(args, job.robots, job.seed).map_err(|d| d.to_string())?;
+    run(&world, &RunOptions::new(job.algorithm))
+        .map(|report| SweepRun::new(&report, job.robots))
+        .map_err(|e| e.to_string())
 }
 
 /// Refuses a sweep whose seeds would wrap past 2⁶⁴ − 1 (seed 0 would silently repeat a
@@ -220,10 +214,89 @@ fn fmt_min(seconds: f64) -> String {
 }
 
 /// Formats one row cell from the runs of one team size.
-type RowFormatter<'a> = dyn Fn(&[&SweepRun]) -> String + 'a;
+type RowFormatter = fn(&[&SweepRun]) -> String;
 
-/// One table per algorithm: a column per team size, rows as in the paper's Table I (search
-/// time in minutes over the runs that finished), then completion and coverage rows.
+/// The rows of a sweep table, as in the paper's Table I (search time in minutes over the
+/// runs that finished), then completion and coverage.
+const ROWS: [(&str, RowFormatter); 13] = [
+    ("Min", |g| {
+        fmt_min(finished_times(g).into_iter().fold(f64::INFINITY, f64::min))
+    }),
+    ("Max", |g| {
+        fmt_min(
+            finished_times(g)
+                .into_iter()
+                .fold(f64::NEG_INFINITY, f64::max),
+        )
+    }),
+    ("Average", |g| fmt_min(mean_std(&finished_times(g)).0)),
+    ("STD", |g| fmt_min(mean_std(&finished_times(g)).1)),
+    ("ended by itself", |g| count(g, SweepRun::finished)),
+    ("complete (ground truth agrees)", |g| {
+        count(g, |r| r.outcome == RunOutcome::Complete)
+    }),
+    ("area coverage (min)", |g| {
+        percent(
+            g.iter()
+                .map(|r| r.area_coverage)
+                .fold(f64::INFINITY, f64::min),
+        )
+    }),
+    ("area coverage (mean)", |g| {
+        let area: Vec<f64> = g.iter().map(|r| r.area_coverage).collect();
+        percent(mean_std(&area).0)
+    }),
+    ("runs ≥ 99.9 % area", |g| {
+        count(g, |r| r.area_coverage >= 0.999)
+    }),
+    ("vertex coverage (min)", |g| {
+        percent(
+            g.iter()
+                .filter_map(|r| r.vertex_coverage)
+                .fold(f64::INFINITY, f64::min),
+        )
+    }),
+    ("runs at 100 %", |g| {
+        count(g, |r| r.vertex_coverage == Some(1.0))
+    }),
+    ("one grid at the end of stage 1", |g| {
+        count(g, |r| r.grids == Some(1))
+    }),
+    ("stage 1 (s, mean)", |g| {
+        let t: Vec<f64> = g.iter().filter_map(|r| r.consensus_time_s).collect();
+        let (mean, _) = mean_std(&t);
+        if mean.is_finite() {
+            format!("{mean:.0}")
+        } else {
+            "—".to_string()
+        }
+    }),
+];
+
+/// Simulated times of the runs that ended by themselves.
+fn finished_times(group: &[&SweepRun]) -> Vec<f64> {
+    group
+        .iter()
+        .filter(|r| r.finished())
+        .map(|r| r.sim_time_s)
+        .collect()
+}
+
+/// "k/n": how many of the group's runs pass `test`.
+fn count(group: &[&SweepRun], test: impl Fn(&SweepRun) -> bool) -> String {
+    let passing = group.iter().filter(|r| test(r)).count();
+    format!("{passing}/{}", group.len())
+}
+
+fn percent(x: f64) -> String {
+    if x.is_finite() {
+        format!("{:.1} %", x * 100.0)
+    } else {
+        "—".to_string()
+    }
+}
+
+/// One table per algorithm: a column per team size, a row per entry of [`ROWS`].
 pub fn markdown(runs: &[SweepRun], algorithms: &[String], robots: &[u32]) -> String {
     let mut out = String::new();
     for name in algorithms {
@@ -233,97 +306,17 @@ pub fn markdown(runs: &[SweepRun], algorithms: &[String], robots: &[u32]) -> Str
         let header: Vec<String> = robots.iter().map(u32::to_string).collect();
         out.push_str(&format!("| robots | {} |\n", header.join(" | ")));
         out.push_str(&format!("|---|{}\n", "---|".repeat(robots.len())));
-        let cells = |f: &RowFormatter<'_>| -> String {
-            robots
-                .iter()
-                .map(|&n| {
-                    let group: Vec<&SweepRun> = runs
-                        .iter()
-                        .filter(|r| r.algorithm == name && r.robots == n)
-                        .collect();
-                    f(&group)
-                })
-                .collect::<Vec<_>>()
-                .join(" | ")
-        };
-        let times = |group: &[&SweepRun]| -> Vec<f64> {
-            group
-                .iter()
-                .filter(|r| r.finished())
-                .map(|r| r.sim_time_s)
-                .collect()
-        };
-        let percent = |x: f64| {
-            if x.is_finite() {
-                format!("{:.1} %", x * 100.0)
-            } else {
-                "—".to_string()
-            }
-        };
-        let rows: [(&str, &RowFormatter<'_>); 13] = [
-            ("Min", &|g| {
-                fmt_min(times(g).into_iter().fold(f64::INFINITY, f64::min))
-            }),
-            ("Max", &|g| {
-                fmt_min(times(g).into_iter().fold(f64::NEG_INFINITY, f64::max))
-            }),
-            ("Average", &|g| fmt_min(mean_std(&times(g)).0)),
-            ("STD", &|g| fmt_min(mean_std(&times(g)).1)),
-            ("ended by itself", &|g| {
-                format!("{}/{}", g.iter().filter(|r| r.finished()).count(), g.len())
-            }),
-            ("complete (ground truth agrees)", &|g| {
-                let complete = g
-                    .iter()
-                    .filter(|r| r.outcome == RunOutcome::Complete)
-                    .count();
-                format!("{complete}/{}", g.len())
-            }),
-            ("area coverage (min)", &|g| {
-                percent(
-                    g.iter()
-                        .map(|r| r.area_coverage)
-                        .fold(f64::INFINITY, f64::min),
-                )
-            }),
-            ("area coverage (mean)", &|g| {
-                let area: Vec<f64> = g.iter().map(|r| r.area_coverage).collect();
-                percent(mean_std(&area).0)
-            }),
-            ("runs ≥ 99.9 % area", &|g| {
-                let full = g.iter().filter(|r| r.area_coverage >= 0.999).count();
-                format!("{full}/{}", g.len())
-            }),
-            ("vertex coverage (min)", &|g| {
-                percent(
-                    g.iter()
-                        .filter_map(|r| r.vertex_coverage)
-                        .fold(f64::INFINITY, f64::min),
-                )
-            }),
-            ("runs at 100 %", &|g| {
-                let full = g.iter().filter(|r| r.vertex_coverage == Some(1.0)).count();
-                format!("{full}/{}", g.len())
-            }),
-            ("one grid at the end of stage 1", &|g| {
-                format!(
-                    "{}/{}",
-                    g.iter().filter(|r| r.grids == Some(1)).count(),
-                    g.len()
-                )
-            }),
-            ("stage 1 (s, mean)", &|g| {
-                let t: Vec<f64> = g.iter().filter_map(|r| r.consensus_time_s).collect();
-                let (mean, _) = mean_std(&t);
-                if mean.is_finite() {
-                    format!("{mean:.0}")
-                } else {
-                    "—".to_string()
-                }
-            }),
-        ];
-        for (label, f) in rows {
-            out.push_str(&format!("| {label} | {} |\n", cells(f)));
+        let groups: Vec<Vec<&SweepRun>> = robots
+            .iter()
+            .map(|&n| {
+                runs.iter()
+                    .filter(|r| r.algorithm == name && r.robots == n)
+                    .collect()
+            })
+            .collect();
+        for (label, cell) in ROWS {
+            let cells: Vec<String> = groups.iter().map(|g| cell(g)).collect();
+            out.push_str(&format!("| {label} | {} |\n", cells.join(" | ")));
         }
         out.push('\n');
     }

@@ -1,18 +1,17 @@
 //! `trisearch validate FILE...`: a summary line per good file on stdout, every diagnostic
 //! of each bad file on stderr, exit code 2 when any file is bad.
 
-use std::process::ExitCode;
-
 use trisearch_world::World;
 
 use crate::args::ValidateArgs;
+use crate::failure::{Failure, emit_line};
 
-pub fn main(args: &ValidateArgs) -> ExitCode {
+pub fn main(args: &ValidateArgs) -> Result<(), Failure> {
     let overrides = args.overrides.to_overrides();
     let mut bad = 0;
     for file in &args.files {
         match trisearch_world::load_with(file, &overrides) {
-            Ok(world) => println!("{}", summary(&world)),
+            Ok(world) => emit_line(&summary(&world))?,
             Err(diagnostics) => {
                 bad += 1;
                 eprintln!("{diagnostics}");
@@ -20,13 +19,13 @@ pub fn main(args: &ValidateArgs) -> ExitCode {
         }
     }
     if bad == 0 {
-        ExitCode::SUCCESS
-    } else {
-        let total = args.files.len();
-        let files = if total == 1 { "file" } else { "files" };
-        eprintln!("trisearch validate: {bad} of {total} {files} invalid");
-        ExitCode::from(2)
+        return Ok(());
     }
+    let total = args.files.len();
+    let files = if total == 1 { "file" } else { "files" };
+    Err(Failure::BadInput(format!(
+        "trisearch validate: {bad} of {total} {files} invalid"
+    )))
 }
 
 fn plural(count: usize, one: &str, many: &str) -> String {
