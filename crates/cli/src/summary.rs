@@ -4,7 +4,7 @@
 
 use serde::Serialize;
 use trisearch_sim::ContactCounts;
-use trisearch_sim::radio::DropCounts;
+use trisearch_sim::radio::{DropCounts, RobotRadioStats};
 use trisearch_sim::scheduler::{FailedRobot, GridScore, RunOutcome, RunReport};
 use trisearch_world::searchable::RasterRegion;
 use trisearch_world::{Mission, World};
@@ -47,6 +47,20 @@ pub struct PacketSummary {
     pub delivered_bytes: u64,
     pub duplicates: u64,
     pub dropped_by_cause: DropCounts,
+}
+
+impl PacketSummary {
+    fn new(total: &RobotRadioStats) -> PacketSummary {
+        PacketSummary {
+            sent: total.sent_packets,
+            delivered: total.delivered_packets,
+            dropped: total.dropped.total(),
+            bytes: total.sent_bytes,
+            delivered_bytes: total.delivered_bytes,
+            duplicates: total.duplicates,
+            dropped_by_cause: total.dropped,
+        }
+    }
 }
 
 /// The `--json` object; field order is the order printed.
@@ -118,7 +132,6 @@ fn round(value: f64, decimals: i32) -> f64 {
 
 impl Summary {
     pub fn new(report: &RunReport, world: &World) -> Summary {
-        let total = report.radio.total();
         let vertices = report.vertices.as_ref();
         let patrol = report.mission == Mission::Patrol;
         Summary {
@@ -151,22 +164,8 @@ impl Summary {
             coverage_complete_time_s: vertices
                 .and_then(|v| v.complete_time_s)
                 .map(|t| round(t, 1)),
-            vertices_missed: vertices.map(|v| {
-                v.missed
-                    .iter()
-                    .map(|p| [round(p[0], 2), round(p[1], 2)])
-                    .collect()
-            }),
-            vertex_grids: vertices.map(|v| {
-                v.grids
-                    .iter()
-                    .map(|g| GridScore {
-                        coverage: round(g.coverage, 4),
-                        complete_time_s: g.complete_time_s.map(|t| round(t, 1)),
-                        ..g.clone()
-                    })
-                    .collect()
-            }),
+            vertices_missed: vertices.map(|v| v.missed.iter().map(|p| rounded_point(*p)).collect()),
+            vertex_grids: vertices.map(|v| v.grids.iter().map(rounded_grid).collect()),
             targets_total: report.targets_total,
             targets_found: report.targets_found(),
             target_times_s: report
@@ -182,15 +181,7 @@ impl Summary {
                 .map(|v| round(v.idleness_worst_s, 1)),
             distance_m: report.distance_m.iter().map(|d| round(*d, 2)).collect(),
             collisions: report.contacts,
-            packets: PacketSummary {
-                sent: total.sent_packets,
-                delivered: total.delivered_packets,
-                dropped: total.dropped.total(),
-                bytes: total.sent_bytes,
-                delivered_bytes: total.delivered_bytes,
-                duplicates: total.duplicates,
-                dropped_by_cause: total.dropped,
-            },
+            packets: PacketSummary::new(&report.radio.total()),
             failed_robots: report.failed_robots.clone(),
             faults: report.faults.len(),
             wall_time_s: round(report.wall_time_s, 3),
@@ -201,51 +192,12 @@ impl Summary {
 
     /// A few lines for a person.
     pub fn human(&self) -> String {
-        let mut lines = Vec::new();
-        lines.push(format!(
-            "{}: {} with {} robot{} ({}, seed {})",
-            self.world,
-            mission_name(self.mission),
-            self.robots,
-            if self.robots == 1 { "" } else { "s" },
-            self.algorithm,
-            self.seed
-        ));
-        lines.push(format!(
-            "  outcome    {} after {} simulated ({:.0}× real time)",
-            outcome_name(self.outcome),
-            minutes(self.sim_time_s),
-            self.real_time_factor
-        ));
+        let mut lines = vec![self.title_line(), self.outcome_line()];
         if self.outcome == RunOutcome::FinishedIncomplete {
             lines.push(format!("             {}", self.shortfall()));
         }
-        lines.push(match (self.consensus_time_s, self.grids) {
-            (Some(t), Some(g)) => format!(
-                "  stage 1    {}, {g} grid{}",
-                minutes(t),
-                if g == 1 { "" } else { "s" }
-            ),
-            (None, Some(g)) => format!("  stage 1    not finished by every robot, {g} grid(s)"),
-            _ => "  stage 1    — (the algorithm builds no grid)".to_string(),
-        });
-        if let (Some(total), Some(visited), Some(coverage)) = (
-            self.vertices_total,
-            self.vertices_visited,
-            self.vertex_coverage,
-        ) {
-            let complete = self
-                .coverage_complete_time_s
-                .map_or(String::new(), |t| format!(", complete at {}", minutes(t)));
-            let grids = match self.vertex_grids.as_ref().map_or(0, Vec::len) {
-                0 | 1 => String::new(),
-                n => format!(" over {n} grids, each scored on its own vertices"),
-            };
-            lines.push(format!(
-                "  vertices   {visited}/{total} visited ({:.1} %){complete}{grids}",
-                coverage * 100.0
-            ));
-        }
+        lines.push(self.stage_one_line());
+        lines.extend(self.vertex_line());
         if let (Some(mean), Some(worst)) = (self.idleness_mean_s, self.idleness_worst_s) {
             lines.push(format!(
                 "  idleness   mean {}, worst {}",
@@ -254,48 +206,113 @@ impl Summary {
             ));
         }
         lines.extend(self.area_lines());
-        if self.targets_total > 0 {
-            let times: Vec<String> = self
-                .target_times_s
-                .iter()
-                .map(|t| t.map_or("not found".to_string(), minutes))
-                .collect();
-            lines.push(format!(
-                "  targets    {}/{} found: {}",
-                self.targets_found,
-                self.targets_total,
-                times.join(", ")
-            ));
+        lines.extend(self.target_line());
+        lines.extend(self.activity_lines());
+        lines.join("\n")
+    }
+}
+
+impl Summary {
+    fn title_line(&self) -> String {
+        format!(
+            "{}: {} with {} robot{} ({}, seed {})",
+            self.world,
+            mission_name(self.mission),
+            self.robots,
+            if self.robots == 1 { "" } else { "s" },
+            self.algorithm,
+            self.seed
+        )
+    }
+
+    fn outcome_line(&self) -> String {
+        format!(
+            "  outcome    {} after {} simulated ({:.0}× real time)",
+            outcome_name(self.outcome),
+            minutes(self.sim_time_s),
+            self.real_time_factor
+        )
+    }
+
+    fn stage_one_line(&self) -> String {
+        match (self.consensus_time_s, self.grids) {
+            (Some(t), Some(g)) => format!(
+                "  stage 1    {}, {g} grid{}",
+                minutes(t),
+                if g == 1 { "" } else { "s" }
+            ),
+            (None, Some(g)) => format!("  stage 1    not finished by every robot, {g} grid(s)"),
+            _ => "  stage 1    — (the algorithm builds no grid)".to_string(),
         }
+    }
+
+    /// The paper's vertex coverage, when the algorithm builds a grid.
+    fn vertex_line(&self) -> Option<String> {
+        let total = self.vertices_total?;
+        let visited = self.vertices_visited?;
+        let coverage = self.vertex_coverage?;
+        let complete = self
+            .coverage_complete_time_s
+            .map_or(String::new(), |t| format!(", complete at {}", minutes(t)));
+        let grids = match self.vertex_grids.as_ref().map_or(0, Vec::len) {
+            0 | 1 => String::new(),
+            n => format!(" over {n} grids, each scored on its own vertices"),
+        };
+        Some(format!(
+            "  vertices   {visited}/{total} visited ({:.1} %){complete}{grids}",
+            coverage * 100.0
+        ))
+    }
+
+    fn target_line(&self) -> Option<String> {
+        if self.targets_total == 0 {
+            return None;
+        }
+        let times: Vec<String> = self
+            .target_times_s
+            .iter()
+            .map(|t| t.map_or("not found".to_string(), minutes))
+            .collect();
+        Some(format!(
+            "  targets    {}/{} found: {}",
+            self.targets_found,
+            self.targets_total,
+            times.join(", ")
+        ))
+    }
+
+    /// Distance, contacts, packets and failures.
+    fn activity_lines(&self) -> Vec<String> {
         let total_m: f64 = self.distance_m.iter().sum();
-        lines.push(format!(
-            "  distance   {total_m:.1} m in all, {:.1} m per robot",
-            total_m / self.robots.max(1) as f64
-        ));
-        lines.push(format!(
-            "  contacts   robot–wall {}, robot–robot {}",
-            self.collisions.robot_wall, self.collisions.robot_robot
-        ));
-        lines.push(format!(
-            "  packets    {} sent, {} delivered, {} dropped, {:.1} kB on the air",
-            self.packets.sent,
-            self.packets.delivered,
-            self.packets.dropped,
-            self.packets.bytes as f64 / 1000.0
-        ));
+        let mut lines = vec![
+            format!(
+                "  distance   {total_m:.1} m in all, {:.1} m per robot",
+                total_m / self.robots.max(1) as f64
+            ),
+            format!(
+                "  contacts   robot–wall {}, robot–robot {}",
+                self.collisions.robot_wall, self.collisions.robot_robot
+            ),
+            format!(
+                "  packets    {} sent, {} delivered, {} dropped, {:.1} kB on the air",
+                self.packets.sent,
+                self.packets.delivered,
+                self.packets.dropped,
+                self.packets.bytes as f64 / 1000.0
+            ),
+        ];
         if self.failed_robots.is_empty() {
             lines.push("  failures   none".to_string());
-        } else {
-            for failed in &self.failed_robots {
-                lines.push(format!(
-                    "  failure    robot {} at {}: {}",
-                    failed.robot,
-                    minutes(failed.time_s),
-                    failed.reason
-                ));
-            }
         }
-        lines.join("\n")
+        for failed in &self.failed_robots {
+            lines.push(format!(
+                "  failure    robot {} at {}: {}",
+                failed.robot,
+                minutes(failed.time_s),
+                failed.reason
+            ));
+        }
+        lines
     }
 }
 
@@ -368,6 +385,18 @@ fn coverage_times(report: &RunReport) -> CoverageTimes {
         p99,
         p99_9,
         p100,
+    }
+}
+
+fn rounded_point(p: [f64; 2]) -> [f64; 2] {
+    [round(p[0], 2), round(p[1], 2)]
+}
+
+fn rounded_grid(grid: &GridScore) -> GridScore {
+    GridScore {
+        coverage: round(grid.coverage, 4),
+        complete_time_s: grid.complete_time_s.map(|t| round(t, 1)),
+        ..grid.clone()
     }
 }
 
