@@ -201,7 +201,7 @@ fn targets_mission_stops_once_every_target_is_found() {
 }
 
 #[test]
-fn patrol_keeps_revisiting_every_vertex() {
+fn patrol_revisits_its_vertices_within_a_bounded_mean_idleness() {
     let world = shipped_worlds_dir().join("experiment-16.json");
     for seed in 1..=2 {
         let seed_text = seed.to_string();
@@ -222,8 +222,8 @@ fn patrol_keeps_revisiting_every_vertex() {
             "patrol never ends by itself: {context}"
         );
         // The few required vertices inside trisearch's own wall margin are never visited
-        // (docs/results.md), so the worst idleness is the whole run; the rest are visited
-        // again and again.
+        // (docs/results.md, patrol), so the worst idleness is the whole run and is not
+        // bounded here; the mean is, and so is how many vertices are visited at all.
         assert!(
             summary["vertex_coverage"].as_f64() >= Some(0.88),
             "{context}"
