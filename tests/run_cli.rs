@@ -112,6 +112,17 @@ fn json_summary_has_every_key_and_the_flags_win() {
         packets["dropped_by_cause"]["random_loss"].as_u64() > Some(0),
         "--loss 0.5 dropped nothing: {packets}"
     );
+    // Per robot too (docs/reliability.md), in robot order, summing to the team's figures.
+    let per_robot = packets["per_robot"].as_array().cloned().unwrap_or_default();
+    assert_eq!(
+        Some(per_robot.len() as u64),
+        summary["robots"].as_u64(),
+        "{packets}"
+    );
+    for key in ["sent", "delivered", "dropped", "bytes"] {
+        let sum: u64 = per_robot.iter().filter_map(|r| r[key].as_u64()).sum();
+        assert_eq!(Some(sum), packets[key].as_u64(), "{key}: {packets}");
+    }
 }
 
 #[test]
@@ -357,4 +368,61 @@ fn a_reader_that_stops_early_ends_the_run_quietly() {
         assert_eq!(status.code(), Some(0), "{args:?}: {stderr}");
         assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
     }
+}
+
+#[test]
+fn validate_counts_the_vertices_run_scores() {
+    for name in ["experiment-16", "room-corridor"] {
+        let world = e2e_support::shipped_worlds_dir().join(format!("{name}.json"));
+        let validate = run_trisearch([std::ffi::OsStr::new("validate"), world.as_os_str()]);
+        let line = String::from_utf8_lossy(&validate.stdout).to_string();
+        let counted: f64 = line
+            .split(", ")
+            .find_map(|part| {
+                part.strip_suffix(" required grid vertices (on robot 0's starting grid)\n")
+            })
+            .and_then(|n| n.parse().ok())
+            .unwrap_or_else(|| panic!("{name}: no vertex count in `{line}`"));
+        for seed in ["1", "2"] {
+            let path = world.to_string_lossy().to_string();
+            let summary = run_json(&[&path, "--seed", seed, "--time-limit", "40"]);
+            for grid in summary["vertex_grids"].as_array().into_iter().flatten() {
+                let scored = grid["total"].as_f64().unwrap_or(0.0);
+                assert!(
+                    (scored - counted).abs() <= 0.1 * counted,
+                    "{name} seed {seed}: validate says {counted}, run scores {scored} on {grid}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_run_cut_short_in_stage_1_says_so() {
+    let world = e2e_support::shipped_worlds_dir().join("paper-528.json");
+    let path = world.to_string_lossy().to_string();
+    let stage_line = |algorithm: &str| {
+        let output = run_trisearch([
+            "run",
+            &path,
+            "--time-limit",
+            "0.5",
+            "--algorithm",
+            algorithm,
+        ]);
+        String::from_utf8_lossy(&output.stdout)
+            .lines()
+            .find(|l| l.trim_start().starts_with("stage 1"))
+            .unwrap_or_default()
+            .to_string()
+    };
+    for algorithm in ["trisearch", "paper"] {
+        let line = stage_line(algorithm);
+        assert!(
+            line.ends_with("stage 1    not finished at the time limit"),
+            "{algorithm}: `{line}`"
+        );
+    }
+    let line = stage_line("wander");
+    assert!(line.contains("builds no grid"), "wander: `{line}`");
 }

@@ -27,7 +27,8 @@ fn every_world_validates_with_an_ok_line() {
             .unwrap_or_default();
         let line = stdout.trim_end();
         assert!(
-            line.starts_with(&format!("ok {name}: free area ")) && line.ends_with(" grid vertices"),
+            line.starts_with(&format!("ok {name}: free area "))
+                && line.ends_with(" required grid vertices (on robot 0's starting grid)"),
             "{}: unexpected summary `{line}`",
             world.display()
         );

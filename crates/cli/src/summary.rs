@@ -3,8 +3,9 @@
 //! `null`, never invented.
 
 use serde::Serialize;
+use trisearch_control::algorithm;
 use trisearch_sim::ContactCounts;
-use trisearch_sim::radio::{DropCounts, RobotRadioStats};
+use trisearch_sim::radio::{DropCounts, RadioStats, RobotRadioStats};
 use trisearch_sim::scheduler::{FailedRobot, GridScore, RunOutcome, RunReport};
 use trisearch_world::searchable::RasterRegion;
 use trisearch_world::{Mission, World};
@@ -36,9 +37,18 @@ pub struct MissedRegion {
     pub centroid: [f64; 2],
 }
 
-/// Packet counters of the whole team.
+/// Packet counters of the whole team, and of each robot (`per_robot`, in robot order).
 #[derive(Debug, Serialize)]
 pub struct PacketSummary {
+    #[serde(flatten)]
+    pub total: PacketCounts,
+    pub per_robot: Vec<PacketCounts>,
+}
+
+/// Packet counters of one robot or of the team. A broadcast counts once as sent by its
+/// sender; each copy counts as delivered, or dropped by its cause, at its receiver.
+#[derive(Debug, Serialize)]
+pub struct PacketCounts {
     pub sent: u64,
     pub delivered: u64,
     pub dropped: u64,
@@ -50,8 +60,17 @@ pub struct PacketSummary {
 }
 
 impl PacketSummary {
-    fn new(total: &RobotRadioStats) -> PacketSummary {
+    fn new(radio: &RadioStats) -> PacketSummary {
         PacketSummary {
+            total: PacketCounts::new(&radio.total()),
+            per_robot: radio.per_robot.iter().map(PacketCounts::new).collect(),
+        }
+    }
+}
+
+impl PacketCounts {
+    fn new(total: &RobotRadioStats) -> PacketCounts {
+        PacketCounts {
             sent: total.sent_packets,
             delivered: total.delivered_packets,
             dropped: total.dropped.total(),
@@ -181,7 +200,7 @@ impl Summary {
                 .map(|v| round(v.idleness_worst_s, 1)),
             distance_m: report.distance_m.iter().map(|d| round(*d, 2)).collect(),
             collisions: report.contacts,
-            packets: PacketSummary::new(&report.radio.total()),
+            packets: PacketSummary::new(&report.radio),
             failed_robots: report.failed_robots.clone(),
             faults: report.faults.len(),
             wall_time_s: round(report.wall_time_s, 3),
@@ -235,14 +254,21 @@ impl Summary {
     }
 
     fn stage_one_line(&self) -> String {
+        let builds_grid = algorithm(self.algorithm).is_some_and(|a| a.builds_grid);
+        let grids = |g: usize| format!("{g} grid{}", if g == 1 { "" } else { "s" });
+        let ended = if self.outcome == RunOutcome::TimeLimit {
+            "at the time limit"
+        } else {
+            "when the run ended"
+        };
         match (self.consensus_time_s, self.grids) {
-            (Some(t), Some(g)) => format!(
-                "  stage 1    {}, {g} grid{}",
-                minutes(t),
-                if g == 1 { "" } else { "s" }
+            (Some(t), Some(g)) => format!("  stage 1    {}, {}", minutes(t), grids(g)),
+            _ if !builds_grid => "  stage 1    — (the algorithm builds no grid)".to_string(),
+            (_, None) => format!("  stage 1    not finished {ended}"),
+            (_, Some(g)) => format!(
+                "  stage 1    not finished by every robot {ended} ({} among those that did)",
+                grids(g)
             ),
-            (None, Some(g)) => format!("  stage 1    not finished by every robot, {g} grid(s)"),
-            _ => "  stage 1    — (the algorithm builds no grid)".to_string(),
         }
     }
 
@@ -295,10 +321,10 @@ impl Summary {
             ),
             format!(
                 "  packets    {} sent, {} delivered, {} dropped, {:.1} kB on the air",
-                self.packets.sent,
-                self.packets.delivered,
-                self.packets.dropped,
-                self.packets.bytes as f64 / 1000.0
+                self.packets.total.sent,
+                self.packets.total.delivered,
+                self.packets.total.dropped,
+                self.packets.total.bytes as f64 / 1000.0
             ),
         ];
         if self.failed_robots.is_empty() {

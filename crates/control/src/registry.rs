@@ -9,6 +9,9 @@ use crate::search::Search;
 pub struct Algorithm {
     pub name: &'static str,
     pub summary: &'static str,
+    /// Whether it runs the paper's stage 1 (agrees on a grid), so that a summary can tell
+    /// "stage 1 not finished" from "no stage 1 at all".
+    pub builds_grid: bool,
     pub factory: ControllerFactory,
 }
 
@@ -17,21 +20,25 @@ pub const ALGORITHMS: &[Algorithm] = &[
     Algorithm {
         name: "trisearch",
         summary: "two-stage grid search, improved: path-length targets, lattice-edge driving, announced targets (default)",
+        builds_grid: true,
         factory: Search::trisearch,
     },
     Algorithm {
         name: "paper",
         summary: "two-stage grid search as in the paper: consensus grid, nearest unvisited vertex in straight line",
+        builds_grid: true,
         factory: Search::paper,
     },
     Algorithm {
         name: "idle",
         summary: "stands still and never transmits (baseline)",
+        builds_grid: false,
         factory: Idle::boxed,
     },
     Algorithm {
         name: "wander",
         summary: "random walk with sonar avoidance and a 1 Hz heartbeat (baseline)",
+        builds_grid: false,
         factory: Wander::boxed,
     },
 ];

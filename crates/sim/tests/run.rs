@@ -165,6 +165,7 @@ fn robot_one_panics(context: &ControllerContext) -> Box<dyn Controller> {
 static PANICKY: Algorithm = Algorithm {
     name: "panicky",
     summary: "robot 1 panics at tick 20, the rest wander",
+    builds_grid: false,
     factory: robot_one_panics,
 };
 

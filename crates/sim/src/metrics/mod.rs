@@ -10,4 +10,6 @@ pub mod vertices;
 pub use area::{AreaCoverage, THRESHOLDS};
 pub use scoring::{GridScore, VertexSummary, score_vertices};
 pub use targets::TargetLog;
-pub use vertices::{VertexTruth, distinct_grids, grid_in_world, same_grid};
+pub use vertices::{
+    VertexTruth, distinct_grids, grid_in_world, required_vertices_at_first_start, same_grid,
+};

@@ -91,6 +91,17 @@ pub fn distinct_grids(world: &World, grids: &[(usize, Grid)]) -> Vec<Vec<usize>>
     members
 }
 
+/// How many vertices are required on the grid stage 1 starts from at the first robot (its
+/// q is the robot's start position and its θ the robot's heading): what can be told about a
+/// world before any run. The team agrees on another grid, so a run's figure differs by a
+/// few per cent (docs/metrics.md). None for a world without robots.
+pub fn required_vertices_at_first_start(world: &World) -> Option<usize> {
+    let start = world.robot_poses.first()?;
+    let grid = grid_in_world(&Grid::new(Point::origin(), 0.0, world.grid_side_m), start);
+    let reach = Reach::new(world, world.robot.radius_m);
+    Some(VertexTruth::new(world, &reach, &grid, world.robot.radius_m).total())
+}
+
 /// The ground-truth vertex set of one grid and its visits.
 #[derive(Debug, Clone)]
 pub struct VertexTruth {
