@@ -1,6 +1,8 @@
 //! The lockstep scheduler: robot threads, faults and the tick loop of a run.
 
 pub mod agents;
+mod applied_faults;
+pub mod context;
 pub mod faults;
 pub mod run;
 

@@ -1,0 +1,340 @@
+//! One run in progress: everything the tick loop of [`run`](super::run::run) carries from
+//! one tick to the next, the tick itself (DESIGN.md, "The tick"), the end test and the
+//! report.
+//!
+//! 1. faults due this tick take effect;
+//! 2. the arena computes every robot's Observation, the medium the packets due this tick;
+//! 3. every live robot thread gets its (Observation, inbox) and replies (Command, outbox);
+//! 4. replies are applied in robot-id order, outboxes go to the medium;
+//! 5. physics sub-steps; the medium transmits from the new positions; metrics update.
+
+use std::time::Instant;
+
+use trisearch_control::{Command, Observation, Phase, Received, RobotId, Telemetry};
+use trisearch_lattice::Grid;
+use trisearch_world::reach::Reach;
+use trisearch_world::{Mission, Point, World};
+
+use crate::arena::Arena;
+use crate::error::SimError;
+use crate::metrics::{
+    AreaCoverage, TargetLog, VertexSummary, distinct_grids, grid_in_world, score_vertices,
+};
+use crate::radio::{LineOfSight, Medium};
+use crate::rng::{Purpose, stream};
+use crate::scheduler::agents::{AgentPool, Outcome};
+use crate::scheduler::applied_faults::AppliedFaults;
+use crate::scheduler::faults::Faults;
+use crate::scheduler::run::{
+    ACCEPTED_AREA_COVERAGE, FailedRobot, RunOptions, RunOutcome, RunReport, controller_context,
+};
+
+/// The arena's walls answer the radio's line-of-sight question.
+struct ArenaSight<'a>(&'a Arena);
+
+impl LineOfSight for ArenaSight<'_> {
+    fn blocked(&self, from: Point, to: Point) -> bool {
+        self.0.segment_blocked(from, to)
+    }
+}
+
+/// A run between its ticks.
+#[derive(Debug)]
+pub struct RunContext<'w> {
+    world: &'w World,
+    algorithm: &'static str,
+    arena: Arena,
+    agents: AgentPool,
+    medium: Medium,
+    faults: Faults,
+    applied: AppliedFaults,
+    reach: Reach,
+    coverage: AreaCoverage,
+    targets: TargetLog,
+    detector_needs_sight: bool,
+    sample_every_ticks: u64,
+    failed_robots: Vec<FailedRobot>,
+    observations: Vec<Observation>,
+    inboxes: Vec<Vec<Received>>,
+    commands: Vec<Command>,
+    listening: Vec<bool>,
+    telemetry: Vec<Telemetry>,
+    /// Each robot's grid as it ended stage 1 (the grid count is taken from these).
+    stage1_grids: Vec<Option<Grid>>,
+    pub tick_s: f64,
+    /// Ticks simulated so far.
+    pub tick: u64,
+}
+
+impl<'w> RunContext<'w> {
+    pub fn new(world: &'w World, options: &RunOptions) -> Result<RunContext<'w>, SimError> {
+        let arena = Arena::with_config(world, options.arena)?;
+        let robots = arena.robot_count();
+        let tick_s = arena.tick_s();
+        let contexts = (0..robots as RobotId)
+            .map(|id| controller_context(world, id, tick_s))
+            .collect();
+        let agents = AgentPool::spawn(options.algorithm.factory, contexts, options.agents)?;
+        let medium = Medium::new(
+            &world.radio,
+            world.comm_range_m,
+            tick_s,
+            robots,
+            stream(world.seed, Purpose::Radio, 0),
+        );
+        let faults = Faults::new(
+            &world.faults,
+            robots,
+            tick_s,
+            stream(world.seed, Purpose::Faults, 0),
+        );
+        let cell_m = options
+            .coverage_cell_m
+            .unwrap_or((world.sensing_range_m / 6.0).clamp(0.05, 0.25));
+        let reach = Reach::new(world, world.robot.radius_m);
+        let coverage = AreaCoverage::new(world, &reach, cell_m);
+        let mut context = RunContext {
+            world,
+            algorithm: options.algorithm.name,
+            arena,
+            agents,
+            medium,
+            faults,
+            applied: AppliedFaults::new(robots),
+            reach,
+            coverage,
+            targets: TargetLog::new(&world.targets),
+            detector_needs_sight: world.robot.target_detector.line_of_sight,
+            sample_every_ticks: ((options.coverage_sample_s / tick_s).round() as u64).max(1),
+            failed_robots: Vec::new(),
+            observations: Vec::with_capacity(robots),
+            inboxes: vec![Vec::new(); robots],
+            commands: vec![Command::STOP; robots],
+            listening: vec![true; robots],
+            telemetry: vec![Telemetry::default(); robots],
+            stage1_grids: vec![None; robots],
+            tick_s,
+            tick: 0,
+        };
+        // What the robots sense at their start poses counts too.
+        context.mark_metrics(0.0);
+        context.coverage.sample(0.0);
+        Ok(context)
+    }
+
+    fn robots(&self) -> usize {
+        self.telemetry.len()
+    }
+
+    /// One tick; the outcome when the mission ended with it.
+    pub fn step(&mut self) -> Result<Option<RunOutcome>, SimError> {
+        self.begin_faults();
+        self.applied.sync(&self.faults, &mut self.arena)?;
+        self.arena.observe_all(&mut self.observations);
+        for inbox in &mut self.inboxes {
+            inbox.clear();
+        }
+        self.medium.deliver(self.tick, &mut self.inboxes);
+        self.step_robots()?;
+        self.applied.sync(&self.faults, &mut self.arena)?;
+        self.arena.set_commands(&self.commands)?;
+        self.arena.step_tick();
+        self.tick += 1;
+        for (id, listens) in self.listening.iter_mut().enumerate() {
+            *listens = !self.faults.is_crashed(id as RobotId);
+        }
+        self.medium.transmit(
+            self.tick - 1,
+            self.arena.positions(),
+            &self.listening,
+            &ArenaSight(&self.arena),
+        );
+        let t_s = self.tick as f64 * self.tick_s;
+        self.mark_metrics(t_s);
+        if self.tick.is_multiple_of(self.sample_every_ticks) {
+            self.coverage.sample(t_s);
+        }
+        Ok(self.ended())
+    }
+
+    /// Crashes due this tick stop their robot's thread.
+    fn begin_faults(&mut self) {
+        for robot in self.faults.begin_tick(self.tick) {
+            self.agents.halt(robot);
+            self.failed_robots.push(FailedRobot {
+                robot,
+                time_s: self.tick as f64 * self.tick_s,
+                reason: "crashed (fault injection)".into(),
+            });
+        }
+    }
+
+    /// Every live robot's thread steps on its observation and inbox; the replies are
+    /// applied in robot-id order.
+    fn step_robots(&mut self) -> Result<(), SimError> {
+        let work = (0..self.robots())
+            .map(|id| {
+                self.agents.is_running(id as RobotId).then(|| {
+                    (
+                        std::mem::take(&mut self.observations[id]),
+                        std::mem::take(&mut self.inboxes[id]),
+                    )
+                })
+            })
+            .collect();
+        let outcomes = self.agents.step(work)?;
+        for (id, outcome) in outcomes.into_iter().enumerate() {
+            self.commands[id] = Command::STOP;
+            match outcome {
+                Outcome::Stepped(reply, reported) => {
+                    let robot = id as RobotId;
+                    if self.stage1_grids[id].is_none() {
+                        self.stage1_grids[id] = reported.grid;
+                    }
+                    self.telemetry[id] = reported;
+                    if !self.faults.is_immobile(robot) {
+                        self.commands[id] = reply.command;
+                    }
+                    if !self.faults.is_silent(robot) {
+                        self.medium.send(robot, reply.outbox);
+                    }
+                }
+                Outcome::Panicked(message) => self.controller_panicked(id as RobotId, &message),
+                Outcome::Skipped => {}
+            }
+        }
+        Ok(())
+    }
+
+    fn controller_panicked(&mut self, robot: RobotId, message: &str) {
+        self.faults.controller_panicked(robot, self.tick, message);
+        self.failed_robots.push(FailedRobot {
+            robot,
+            time_s: self.tick as f64 * self.tick_s,
+            reason: format!("controller panicked: {message}"),
+        });
+    }
+
+    /// Area sensed and targets detected from where the robots stand at `t_s`.
+    fn mark_metrics(&mut self, t_s: f64) {
+        let sensing_range_m = self.world.sensing_range_m;
+        self.coverage
+            .mark(t_s, self.arena.positions(), sensing_range_m);
+        let (arena, needs_sight) = (&self.arena, self.detector_needs_sight);
+        self.targets
+            .update(t_s, arena.positions(), sensing_range_m, |a, b| {
+                !needs_sight || !arena.segment_blocked(a, b)
+            });
+    }
+
+    /// The end test: all targets found, every robot crashed, or (explore) every live robot
+    /// finished by itself.
+    fn ended(&self) -> Option<RunOutcome> {
+        let robots = self.robots() as RobotId;
+        if self.world.mission == Mission::Targets && self.targets.all_found() {
+            return Some(RunOutcome::TargetsFound);
+        }
+        if (0..robots).all(|id| self.faults.is_crashed(id)) {
+            return Some(RunOutcome::Stopped);
+        }
+        // Explore ends when no live robot has an unvisited vertex left.
+        let finished = (0..robots)
+            .filter(|&id| !self.faults.is_crashed(id))
+            .all(|id| self.telemetry[id as usize].phase == Phase::Finished);
+        (self.world.mission == Mission::Explore && finished).then_some(RunOutcome::Complete)
+    }
+
+    /// Joins the robot threads and scores the run against the ground truth.
+    pub fn finish(mut self, outcome: RunOutcome, started: Instant) -> Result<RunReport, SimError> {
+        let sim_time_s = self.tick as f64 * self.tick_s;
+        if self.coverage.curve().last().map(|(t, _)| *t) != Some(sim_time_s) {
+            self.coverage.sample(sim_time_s);
+        }
+        self.arena.record_now();
+        drop(self.agents); // joins every robot thread before the report is assembled
+        let world = self.world;
+        let crashed: Vec<bool> = (0..self.telemetry.len())
+            .map(|id| self.faults.is_crashed(id as RobotId))
+            .collect();
+        let consensus_time_s = consensus_time_s(&self.telemetry, &crashed, self.tick_s);
+        let final_grids: Vec<Option<Grid>> = self.telemetry.iter().map(|t| t.grid).collect();
+        let world_grids = grids_in_world(world, &final_grids);
+        let stage1_world_grids = grids_in_world(world, &self.stage1_grids);
+        let vertices = score_vertices(
+            world,
+            &self.reach,
+            &world_grids,
+            self.arena.recorder(),
+            self.tick_s,
+            sim_time_s,
+        );
+        let mut outcome = outcome;
+        if outcome == RunOutcome::Complete
+            && !ground_truth_agrees(self.coverage.fraction(), &vertices)
+        {
+            outcome = RunOutcome::FinishedIncomplete;
+        }
+        Ok(RunReport {
+            world: world.name.clone(),
+            seed: world.seed,
+            robots: self.telemetry.len(),
+            algorithm: self.algorithm,
+            mission: world.mission,
+            outcome,
+            sim_time_s,
+            ticks: self.tick,
+            distance_m: self.arena.distance_driven_m().to_vec(),
+            contacts: self.arena.contacts(),
+            radio: self.medium.stats().clone(),
+            faults: self.faults.events().to_vec(),
+            failed_robots: self.failed_robots,
+            free_area_m2: self.coverage.free_area_m2(),
+            searchable_area_m2: self.coverage.searchable_area_m2(),
+            area_coverage: self.coverage.fraction(),
+            area_coverage_curve: self.coverage.curve().to_vec(),
+            area_coverage_times_s: self.coverage.threshold_times_s(),
+            missed_regions: self.coverage.missed_regions(),
+            unsearchable_regions: self.coverage.unsearchable_regions(),
+            targets_total: world.targets.len(),
+            target_times_s: self.targets.times_s().to_vec(),
+            consensus_time_s: consensus_time_s.filter(|_| !world_grids.is_empty()),
+            grids: (!stage1_world_grids.is_empty())
+                .then(|| distinct_grids(world, &stage1_world_grids).len()),
+            grids_final: vertices.as_ref().map(|v| v.grids.len()),
+            vertices,
+            recorder: self.arena.recorder().clone(),
+            wall_time_s: started.elapsed().as_secs_f64(),
+        })
+    }
+}
+
+/// When the last robot ended stage 1: the latest stage-1 end of the robots that ended it,
+/// provided every robot that did not crash did (a robot that crashed before it agreed does
+/// not hold up the survivors' figure); `None` when no robot ended stage 1.
+fn consensus_time_s(telemetry: &[Telemetry], crashed: &[bool], tick_s: f64) -> Option<f64> {
+    let mut latest: Option<f64> = None;
+    for (t, &crashed) in telemetry.iter().zip(crashed) {
+        match t.consensus_done_tick {
+            Some(k) => latest = Some(latest.unwrap_or(0.0).max(k as f64 * tick_s)),
+            None if !crashed => return None,
+            None => {}
+        }
+    }
+    latest
+}
+
+/// The grids robots reported (in their odometry frames), in world coordinates.
+fn grids_in_world(world: &World, grids: &[Option<Grid>]) -> Vec<(usize, Grid)> {
+    grids
+        .iter()
+        .enumerate()
+        .filter_map(|(id, g)| g.map(|g| (id, grid_in_world(&g, &world.robot_poses[id]))))
+        .collect()
+}
+
+/// Whether the world's ground truth agrees that a team that ended by itself searched
+/// everything: area coverage at least [`ACCEPTED_AREA_COVERAGE`] and, where robots have
+/// grids, every required vertex visited.
+fn ground_truth_agrees(area_coverage: f64, vertices: &Option<VertexSummary>) -> bool {
+    area_coverage >= ACCEPTED_AREA_COVERAGE && vertices.as_ref().is_none_or(|v| v.all_visited())
+}
