@@ -3,13 +3,13 @@
 //! of the searchable area, target detection times, vertex coverage grid by grid.
 
 pub mod area;
+pub mod grids;
 pub mod scoring;
 pub mod targets;
 pub mod vertices;
 
 pub use area::{AreaCoverage, THRESHOLDS};
+pub use grids::{distinct_grids, grid_in_world, same_grid};
 pub use scoring::{GridScore, VertexSummary, score_vertices};
 pub use targets::TargetLog;
-pub use vertices::{
-    VertexTruth, distinct_grids, grid_in_world, required_vertices_at_first_start, same_grid,
-};
+pub use vertices::{VertexTruth, required_vertices_at_first_start};

@@ -6,7 +6,8 @@ use trisearch_lattice::Grid;
 use trisearch_world::World;
 use trisearch_world::reach::Reach;
 
-use crate::metrics::vertices::{VertexTruth, distinct_grids};
+use crate::metrics::grids::distinct_grids;
+use crate::metrics::vertices::VertexTruth;
 use crate::recorder::Recorder;
 
 /// One grid's vertex figures.
