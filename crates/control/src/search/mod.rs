@@ -6,6 +6,7 @@
 //! (stage 1), [`naming`] (canonical vertex names), [`mapping`] (map making), [`sharing`]
 //! (map gossip), [`planner`] (rule (4)), [`motion`] (potential field), [`mission`].
 
+pub mod bucket_queue;
 pub mod calibration;
 pub mod consensus;
 pub mod mapping;

@@ -12,11 +12,12 @@
 //!
 //! The shared map stays the paper's topological one; this raster is never sent.
 
-use std::cmp::Reverse;
-use std::collections::{BTreeMap, BinaryHeap};
+use std::collections::BTreeMap;
 
 use nalgebra::Point2;
 use trisearch_lattice::raster::{EIGHT_MOVES, cuts_corner};
+
+use crate::search::bucket_queue::BucketQueue;
 
 /// Side of a raster cell. Small enough that a 1 m door keeps a passable lane for a
 /// 0.25 m robot (the inflated jambs leave 0.4 m), large enough that a search over a
@@ -335,16 +336,18 @@ impl Search {
             && !self.blocked[(y * self.width + x) as usize]
     }
 
-    /// Dijkstra from the start; returns the goals reached (goal index, window cell), in
+    /// Dijkstra from the start (a bucket queue: the same order as a binary heap of (cost,
+    /// cell), faster); returns the goals reached (goal index, window cell), in
     /// order of cost; with `slack_m`, only those within that much of the first.
     fn run(&mut self, max_length_m: f64, slack_m: Option<f64>) -> Vec<(usize, usize)> {
         let to_cost = |m: f64| (m / CELL_M * f64::from(STEP)).min(f64::from(u32::MAX - 1)) as u32;
         let mut max_cost = to_cost(max_length_m);
         let mut reached = Vec::new();
-        let mut heap = BinaryHeap::new();
+        let mut queue = BucketQueue::new(DIAGONAL);
         self.cost[self.start] = 0;
-        heap.push(Reverse((0u32, self.start)));
-        while let Some(Reverse((c, k))) = heap.pop() {
+        queue.push(0, self.start as u32);
+        while let Some((c, k)) = queue.pop() {
+            let k = k as usize;
             if c > self.cost[k] {
                 continue;
             }
@@ -372,7 +375,7 @@ impl Search {
                 if nc <= max_cost && nc < self.cost[nk] {
                     self.cost[nk] = nc;
                     self.parent[nk] = k as u32;
-                    heap.push(Reverse((nc, nk)));
+                    queue.push(nc, nk as u32);
                 }
             }
         }

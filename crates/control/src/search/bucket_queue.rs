@@ -1,0 +1,149 @@
+//! A monotone priority queue for Dijkstra searches whose step costs are small positive
+//! integers (the navigation raster's 10 and 14): one bucket per cost modulo the largest
+//! step + 1, so a push and a pop cost O(1) plus sorting each cost's few cells.
+//!
+//! It pops in increasing (cost, cell) order, exactly as a `BinaryHeap` of
+//! `Reverse((cost, cell))` does, so a search that switches to it expands the same cells in
+//! the same order and finds the same parents: the same ways, the same decisions.
+
+/// Pending cells by cost; see the module documentation.
+#[derive(Debug, Clone)]
+pub struct BucketQueue {
+    /// `buckets[c % len]` holds the cells pushed with cost `c`; while cost `current` is
+    /// drained every push is `current + 1 ..= current + max_step`, so a bucket never mixes
+    /// two costs.
+    buckets: Vec<Vec<u32>>,
+    /// The cost being popped, and its cells sorted so that `pop` takes them in increasing
+    /// order.
+    current: u32,
+    draining: Vec<u32>,
+    /// Cells waiting in `buckets` (not counting `draining`).
+    pending: usize,
+    started: bool,
+}
+
+impl BucketQueue {
+    /// A queue for searches whose steps cost at least 1 and at most `max_step`.
+    pub fn new(max_step: u32) -> BucketQueue {
+        BucketQueue {
+            buckets: vec![Vec::new(); max_step as usize + 1],
+            current: 0,
+            draining: Vec::new(),
+            pending: 0,
+            started: false,
+        }
+    }
+
+    /// Empties the queue, keeping its allocations.
+    pub fn clear(&mut self) {
+        for bucket in &mut self.buckets {
+            bucket.clear();
+        }
+        self.draining.clear();
+        self.current = 0;
+        self.pending = 0;
+        self.started = false;
+    }
+
+    /// Queues `cell` at `cost`: the first push may have any cost `c`, the others before the
+    /// first pop `c ..= c + max_step`, later ones the cost last popped plus 1 ..= `max_step`.
+    pub fn push(&mut self, cost: u32, cell: u32) {
+        if !self.started && self.pending == 0 {
+            self.current = cost;
+        }
+        debug_assert!(
+            cost >= self.current && cost - self.current < self.buckets.len() as u32,
+            "bucket queue: cost {cost} outside the window from {}",
+            self.current
+        );
+        let len = self.buckets.len() as u32;
+        self.buckets[(cost % len) as usize].push(cell);
+        self.pending += 1;
+    }
+
+    /// The lowest (cost, cell) queued, removed.
+    pub fn pop(&mut self) -> Option<(u32, u32)> {
+        loop {
+            if let Some(cell) = self.draining.pop() {
+                return Some((self.current, cell));
+            }
+            if self.pending == 0 {
+                return None;
+            }
+            if self.started {
+                self.current += 1;
+            }
+            self.started = true;
+            let len = self.buckets.len() as u32;
+            let bucket = &mut self.buckets[(self.current % len) as usize];
+            if !bucket.is_empty() {
+                self.pending -= bucket.len();
+                std::mem::swap(&mut self.draining, bucket);
+                // Descending, so that popping from the end yields the cells in order.
+                self.draining.sort_unstable_by(|a, b| b.cmp(a));
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::cmp::Reverse;
+    use std::collections::BinaryHeap;
+
+    use rand::{RngExt, SeedableRng};
+    use rand_pcg::Pcg64;
+
+    use super::*;
+
+    /// A Dijkstra-like run: every pop pushes a few cells at the popped cost plus 10 or 14;
+    /// both queues must pop the same sequence.
+    fn same_order_as_a_heap(seed: u64) {
+        let mut rng = Pcg64::seed_from_u64(seed);
+        let mut heap = BinaryHeap::new();
+        let mut buckets = BucketQueue::new(14);
+        heap.push(Reverse((0u32, 7u32)));
+        buckets.push(0, 7);
+        let mut popped = 0;
+        while let Some(Reverse(expected)) = heap.pop() {
+            assert_eq!(buckets.pop(), Some(expected), "seed {seed}, pop {popped}");
+            popped += 1;
+            if popped < 3000 {
+                let fewest = if popped < 10 { 1 } else { 0 };
+                for _ in 0..rng.random_range(fewest..4) {
+                    let cost = expected.0 + if rng.random_bool(0.5) { 10 } else { 14 };
+                    let cell = rng.random_range(0..500);
+                    heap.push(Reverse((cost, cell)));
+                    buckets.push(cost, cell);
+                }
+            }
+        }
+        assert_eq!(buckets.pop(), None, "seed {seed}");
+        assert!(
+            popped > 100,
+            "seed {seed}: too short a run to mean anything"
+        );
+    }
+
+    #[test]
+    fn pops_in_the_order_of_a_binary_heap() {
+        for seed in 1..=20 {
+            same_order_as_a_heap(seed);
+        }
+    }
+
+    #[test]
+    fn clear_keeps_it_usable() {
+        let mut queue = BucketQueue::new(14);
+        queue.push(5, 1);
+        queue.push(5, 0);
+        assert_eq!(queue.pop(), Some((5, 0)));
+        queue.clear();
+        assert_eq!(queue.pop(), None);
+        queue.push(0, 3);
+        queue.push(14, 2);
+        assert_eq!(queue.pop(), Some((0, 3)));
+        assert_eq!(queue.pop(), Some((14, 2)));
+        assert_eq!(queue.pop(), None);
+    }
+}
