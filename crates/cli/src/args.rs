@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use clap::builder::PossibleValuesParser;
 use clap::{Args, Parser, Subcommand};
 use trisearch_control::algorithm_names;
+use trisearch_import::{DEFAULT_TOLERANCE_M, DEFAULT_WALL_THICKEN_M, Settings};
 use trisearch_world::Overrides;
 use trisearch_world::limits::MAX_ROBOTS;
 use trisearch_world::spec::Mission;
@@ -32,6 +33,10 @@ pub enum Command {
     /// Measure the simulator's speed (ticks per second, thread handshake) and peak memory
     /// on generated open worlds with the wander baseline.
     Bench(BenchArgs),
+    /// Turn an occupancy map (a ROS map_server YAML file, or a PNG/PGM bitmap with a
+    /// scale) into a world file: the free space becomes the region, islands in it the
+    /// obstacles (docs/world-format.md, "Importing maps").
+    Import(ImportArgs),
 }
 
 #[derive(Debug, Args)]
@@ -255,4 +260,112 @@ pub struct BenchArgs {
     /// Print one JSON object instead of a markdown table.
     #[arg(long)]
     pub json: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct ImportArgs {
+    /// The map: a ROS map_server file (.yaml or .yml, naming its image) or a bitmap (PNG,
+    /// PGM, PPM, PBM) whose dark pixels are walls.
+    #[arg(value_name = "MAP")]
+    pub map: PathBuf,
+    /// Bitmaps: metres per pixel.
+    #[arg(
+        long,
+        value_name = "METRES",
+        allow_negative_numbers = true,
+        conflicts_with = "size"
+    )]
+    pub resolution: Option<f64>,
+    /// Bitmaps: the image's width and height in metres, the image stretched to them (as
+    /// Stage stretches a bitmap to its model's size).
+    #[arg(long, value_name = "W,H", value_parser = parse_pair, allow_hyphen_values = true)]
+    pub size: Option<[f64; 2]>,
+    /// Bitmaps: where the image's lower-left corner lies, metres. Default 0,0.
+    #[arg(long, value_name = "X,Y", value_parser = parse_pair, allow_hyphen_values = true)]
+    pub origin: Option<[f64; 2]>,
+    /// Keep the free space connected to this point, metres (default: the largest free
+    /// component).
+    #[arg(long, value_name = "X,Y", value_parser = parse_pair, allow_hyphen_values = true)]
+    pub from: Option<[f64; 2]>,
+    /// Douglas–Peucker tolerance: how far a contour may move when simplified, metres.
+    #[arg(long, value_name = "METRES", default_value_t = DEFAULT_TOLERANCE_M,
+          allow_negative_numbers = true)]
+    pub tolerance: f64,
+    /// Walls grow by this much on every side before tracing, metres, so that hairline
+    /// walls stay walls after simplification.
+    #[arg(long = "wall-thicken", value_name = "METRES", default_value_t = DEFAULT_WALL_THICKEN_M,
+          allow_negative_numbers = true)]
+    pub wall_thicken: f64,
+    /// Write the world file here instead of stdout.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// The world's `name` (default: the map file's name without its extension).
+    #[arg(long, value_name = "NAME")]
+    pub name: Option<String>,
+    /// Number of robots, placed at random (default 3).
+    #[arg(long, value_name = "N", value_parser = parse_team_size, allow_negative_numbers = true)]
+    pub robots: Option<u32>,
+    /// Mission: explore, targets or patrol (default explore).
+    #[arg(long, value_name = "MISSION", value_parser = parse_mission)]
+    pub mission: Option<Mission>,
+    /// Triangle side r of the grid, metres (default 2).
+    #[arg(
+        long = "grid-side",
+        value_name = "METRES",
+        allow_negative_numbers = true
+    )]
+    pub grid_side_m: Option<f64>,
+    /// Communication range r_c, metres (default 10).
+    #[arg(
+        long = "comm-range",
+        value_name = "METRES",
+        allow_negative_numbers = true
+    )]
+    pub comm_range_m: Option<f64>,
+    /// Target sensing range r_s, metres (default r/√3).
+    #[arg(
+        long = "sensing-range",
+        value_name = "METRES",
+        allow_negative_numbers = true
+    )]
+    pub sensing_range_m: Option<f64>,
+    /// Simulated time limit, seconds (default 3600).
+    #[arg(
+        long = "time-limit",
+        value_name = "SECONDS",
+        allow_negative_numbers = true
+    )]
+    pub time_limit_s: Option<f64>,
+    /// Seed of every random stream (default 1).
+    #[arg(long, value_name = "S")]
+    pub seed: Option<u64>,
+}
+
+impl ImportArgs {
+    /// The world-file keys the flags set.
+    pub fn settings(&self) -> Settings {
+        Settings {
+            name: self.name.clone(),
+            robots: self.robots,
+            mission: self.mission,
+            grid_side_m: self.grid_side_m,
+            comm_range_m: self.comm_range_m,
+            sensing_range_m: self.sensing_range_m,
+            time_limit_s: self.time_limit_s,
+            seed: self.seed,
+        }
+    }
+}
+
+/// Two numbers `X,Y` (metres).
+fn parse_pair(text: &str) -> Result<[f64; 2], String> {
+    let bad = || format!("`{text}` is not a pair of numbers; expected X,Y in metres, e.g. 1.5,-2");
+    let (x, y) = text.split_once(',').ok_or_else(bad)?;
+    let x: f64 = x.trim().parse().map_err(|_| bad())?;
+    let y: f64 = y.trim().parse().map_err(|_| bad())?;
+    if x.is_finite() && y.is_finite() {
+        Ok([x, y])
+    } else {
+        Err(bad())
+    }
 }

@@ -5,6 +5,7 @@
 mod args;
 mod bench;
 mod failure;
+mod import;
 mod run;
 mod schema;
 mod summary;
@@ -25,5 +26,6 @@ fn main() -> ExitCode {
         Command::Run(args) => run::main(&args),
         Command::Sweep(args) => sweep::main(&args),
         Command::Bench(args) => bench::main(&args),
+        Command::Import(args) => import::main(&args),
     })
 }

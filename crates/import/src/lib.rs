@@ -54,8 +54,8 @@ pub struct Options {
     pub from_m: Option<[f64; 2]>,
     /// `--tolerance`: how far (metres) a simplified contour may pass from the traced one.
     pub tolerance_m: f64,
-    /// `--wall-thicken`: every pixel whose centre is within this distance (metres) of the
-    /// centre of an occupied pixel is occupied too.
+    /// `--wall-thicken`: the occupied pixels' squares grow by this distance (metres) on
+    /// every side, and every pixel whose centre falls in them is occupied too.
     pub wall_thicken_m: f64,
 }
 
@@ -99,7 +99,13 @@ pub struct Imported {
 pub fn import_ros(yaml: &Path, options: &Options) -> Result<Imported, ImportError> {
     check_options(options)?;
     let map_file = ros::read(yaml)?;
-    let image = occupancy::read_image(&map_file.image)?;
+    let image = occupancy::read_image(&map_file.image).map_err(|error| match error {
+        ImportError::Input(message) => ImportError::input(format!(
+            "{message} (the image named by `image` in {})",
+            yaml.display()
+        )),
+        internal => internal,
+    })?;
     let frame = map_file.frame();
     let image_pixel_m = frame.cell_m[0];
     if image_pixel_m > MAX_PIXEL_M {

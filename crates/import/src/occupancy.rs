@@ -64,9 +64,11 @@ pub fn read_image(path: &Path) -> Result<DynamicImage, ImportError> {
     let mut limits = Limits::default();
     limits.max_alloc = Some(MAX_PIXELS * 8);
     reader.limits(limits);
-    let image = reader
-        .decode()
-        .map_err(|error| ImportError::input(format!("{name}: cannot decode the image: {error}")))?;
+    let image = reader.decode().map_err(|error| {
+        ImportError::input(format!(
+            "{name}: cannot decode the image (the importer reads PNG and PNM): {error}"
+        ))
+    })?;
     let pixels = u64::from(image.width()) * u64::from(image.height());
     if pixels == 0 {
         return Err(ImportError::input(format!(

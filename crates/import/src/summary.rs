@@ -2,6 +2,8 @@
 
 use std::fmt;
 
+use crate::frame::round;
+
 /// Areas in m², counts of pixels converted with the pixel's area.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Summary {
@@ -42,7 +44,11 @@ impl fmt::Display for Summary {
         writeln!(
             f,
             "imported {}: {} × {} pixels of {} × {} m",
-            self.source, self.width_px, self.height_px, self.cell_m[0], self.cell_m[1]
+            self.source,
+            self.width_px,
+            self.height_px,
+            round(self.cell_m[0], 6),
+            round(self.cell_m[1], 6)
         )?;
         writeln!(
             f,

@@ -1,33 +1,41 @@
-//! Wall thickening: every pixel whose centre lies within a distance of the centre of an
-//! occupied pixel becomes blocked too (a dilation by a disc, in metres, so that pixels
-//! that are not square are handled). An exact Euclidean distance transform does it in time
-//! linear in the pixels whatever the radius: for each column the distance to the nearest
-//! occupied pixel in that column, then along each row the lower envelope of parabolas
-//! (Felzenszwalb and Huttenlocher, "Distance Transforms of Sampled Functions", 2012).
+//! Wall thickening: the walls as drawn (the occupied pixels' squares) grow by a distance
+//! on every side, and every pixel whose centre falls in the grown walls is occupied too.
+//! Distances are in metres, so pixels that are not square are handled. An exact distance
+//! transform does it in time linear in the pixels whatever the distance: for each column
+//! the distance to the nearest occupied pixel in that column, then along each row the
+//! lower envelope of parabolas (Felzenszwalb and Huttenlocher, "Distance Transforms of
+//! Sampled Functions", 2012), once with every parabola's apex half a pixel to the right
+//! of its pixel's centre and once half a pixel to the left: the squared distance from a
+//! centre to a pixel's square d pixels away is ((|d| − ½)·side)², which the apex on the
+//! near side gives and the far one overestimates.
 
 use crate::raster::Raster;
 
-/// `occupied` grown by `radius_m` (pixel `cell_m` wide and tall). Radius 0 returns the
-/// occupied pixels unchanged.
-pub fn thicken(occupied: &Raster, cell_m: [f64; 2], radius_m: f64) -> Raster {
+/// `occupied` grown by `distance_m` (pixels `cell_m` wide and tall). Distance 0 returns
+/// the occupied pixels unchanged.
+pub fn thicken(occupied: &Raster, cell_m: [f64; 2], distance_m: f64) -> Raster {
     let (width, height) = (occupied.width(), occupied.height());
     let rows_away = column_distances(occupied);
     let mut blocked = Raster::filled(width, height, false);
-    // A hair over the radius, so that a pixel exactly at it (a diagonal neighbour at
-    // √2 · 5 cm against 0.0707 m) does not fall either way by rounding.
-    let limit_m2 = radius_m * radius_m * (1.0 + 1e-9);
+    // A hair over the distance, so that a centre exactly at it (1.5 pixels of 5 cm
+    // against 0.075 m) does not fall either way by rounding.
+    let limit_m2 = distance_m * distance_m * (1.0 + 1e-9);
     let mut envelope = Envelope::default();
-    let mut squared_m2 = vec![0.0; width];
-    let mut row_m2 = vec![0.0; width];
+    let mut column_m2 = vec![0.0; width];
+    let mut left_m2 = vec![0.0; width];
+    let mut right_m2 = vec![0.0; width];
     for j in 0..height {
-        for (i, value) in squared_m2.iter_mut().enumerate() {
+        for (i, value) in column_m2.iter_mut().enumerate() {
             *value = match rows_away[occupied.index(i, j)] {
                 u32::MAX => f64::INFINITY,
-                rows => (f64::from(rows) * cell_m[1]).powi(2),
+                0 => 0.0,
+                rows => ((f64::from(rows) - 0.5) * cell_m[1]).powi(2),
             };
         }
-        envelope.distances(&squared_m2, cell_m[0], &mut row_m2);
-        for (i, &distance_m2) in row_m2.iter().enumerate() {
+        envelope.distances(&column_m2, 0.5, cell_m[0], &mut left_m2);
+        envelope.distances(&column_m2, -0.5, cell_m[0], &mut right_m2);
+        for i in 0..width {
+            let distance_m2 = column_m2[i].min(left_m2[i]).min(right_m2[i]);
             if distance_m2 <= limit_m2 {
                 blocked.set(i, j, true);
             }
@@ -75,11 +83,13 @@ struct Envelope {
 }
 
 impl Envelope {
-    /// out[p] = min over q of ((p − q)·step_m)² + f[q]; infinite where every f is.
-    fn distances(&mut self, f: &[f64], step_m: f64, out: &mut [f64]) {
+    /// out[p] = min over q of ((p − q − shift)·step_m)² + f[q]: parabolas with apexes at
+    /// (q + shift)·step_m; infinite where every f is.
+    fn distances(&mut self, f: &[f64], shift: f64, step_m: f64, out: &mut [f64]) {
         self.apexes.clear();
         self.starts_m.clear();
-        let height = |q: usize| f[q] + (q as f64 * step_m).powi(2);
+        let apex_m = |q: usize| (q as f64 + shift) * step_m;
+        let height = |q: usize| f[q] + apex_m(q).powi(2);
         for q in (0..f.len()).filter(|&q| f[q].is_finite()) {
             loop {
                 let Some(&last) = self.apexes.last() else {
@@ -88,7 +98,7 @@ impl Envelope {
                     break;
                 };
                 // Where the parabola of q gets below that of `last`.
-                let crossing_m = (height(q) - height(last)) / (2.0 * step_m * (q - last) as f64);
+                let crossing_m = (height(q) - height(last)) / (2.0 * (apex_m(q) - apex_m(last)));
                 if crossing_m <= self.starts_m[self.starts_m.len() - 1] {
                     self.apexes.pop();
                     self.starts_m.pop();
@@ -110,7 +120,7 @@ impl Envelope {
                 k += 1;
             }
             let q = self.apexes[k];
-            *value = ((p as f64 - q as f64) * step_m).powi(2) + f[q];
+            *value = (x_m - apex_m(q)).powi(2) + f[q];
         }
     }
 }
@@ -125,7 +135,8 @@ mod tests {
         raster
     }
 
-    /// The disc of a radius, by brute force over pixel centres.
+    /// The grown walls, by brute force: a centre within the distance of an occupied
+    /// pixel's square.
     fn brute(occupied: &Raster, cell_m: [f64; 2], radius_m: f64) -> Raster {
         let (w, h) = (occupied.width(), occupied.height());
         let mut out = Raster::filled(w, h, false);
@@ -134,8 +145,9 @@ mod tests {
                 let near = (0..h).any(|b| {
                     (0..w).any(|a| {
                         occupied.get(a as isize, b as isize) && {
-                            let dx = (a as f64 - i as f64) * cell_m[0];
-                            let dy = (b as f64 - j as f64) * cell_m[1];
+                            let gap = |d: f64| (d.abs() - 0.5).max(0.0);
+                            let dx = gap(a as f64 - i as f64) * cell_m[0];
+                            let dy = gap(b as f64 - j as f64) * cell_m[1];
                             dx * dx + dy * dy <= radius_m * radius_m * (1.0 + 1e-9)
                         }
                     })
@@ -147,14 +159,14 @@ mod tests {
     }
 
     #[test]
-    fn a_pixel_grows_into_the_disc_of_the_radius() {
+    fn a_pixel_grows_by_the_distance_from_its_edges() {
         let occupied = single(9, 9, (4, 4));
-        // 5 cm pixels, 7 cm: the four side neighbours (5 cm) but not the diagonal ones
-        // (7.07 cm).
-        let grown = thicken(&occupied, [0.05, 0.05], 0.07);
-        assert_eq!(grown.count(), 5);
-        // 7.1 cm takes the diagonals too: a 3 × 3 block.
-        assert_eq!(thicken(&occupied, [0.05, 0.05], 0.0708).count(), 9);
+        // 5 cm pixels: a centre 1 pixel away is 2.5 cm from the square, diagonally
+        // 3.5 cm, 2 pixels away 7.5 cm.
+        assert_eq!(thicken(&occupied, [0.05, 0.05], 0.02).count(), 1);
+        assert_eq!(thicken(&occupied, [0.05, 0.05], 0.07).count(), 9);
+        // 8 cm also takes (2, 0) and (2, 1) at 7.9 cm but not (2, 2) at 10.6 cm.
+        assert_eq!(thicken(&occupied, [0.05, 0.05], 0.08).count(), 21);
         assert_eq!(thicken(&occupied, [0.05, 0.05], 0.0).count(), 1);
     }
 

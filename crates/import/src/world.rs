@@ -5,6 +5,7 @@ use trisearch_world::SourceMap;
 use trisearch_world::spec::{Mission, ObstacleSpec, PointSpec, RobotsSpec, WorldFile};
 
 use crate::Imported;
+use crate::frame::round;
 
 /// Robots of an imported world unless `--robots` says otherwise (as the shipped worlds).
 pub const DEFAULT_ROBOTS: u32 = 3;
@@ -28,11 +29,11 @@ pub fn world_file(imported: &Imported, settings: &Settings, default_name: &str) 
     let summary = &imported.summary;
     let description = format!(
         "Imported by trisearch import from {} ({} × {} pixels of {} × {} m; walls thickened by {} m; contours simplified to {} m)",
-        summary.source,
+        file_name(&summary.source),
         summary.width_px,
         summary.height_px,
-        summary.cell_m[0],
-        summary.cell_m[1],
+        round(summary.cell_m[0], 6),
+        round(summary.cell_m[1], 6),
         summary.wall_thicken_m,
         summary.tolerance_m
     );
@@ -108,4 +109,13 @@ pub fn source_map(settings: &Settings, source: &str) -> SourceMap {
         }
     }
     map
+}
+
+/// The last part of a path, for the description (where the map was on this machine does
+/// not belong in a world file).
+fn file_name(path: &str) -> &str {
+    std::path::Path::new(path)
+        .file_name()
+        .and_then(|name| name.to_str())
+        .unwrap_or(path)
 }
