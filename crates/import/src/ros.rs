@@ -268,3 +268,53 @@ fn mode(keys: &Keys) -> Result<(), ImportError> {
         )),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn read_text(name: &str, text: &str) -> Result<RosMap, ImportError> {
+        let dir = std::env::temp_dir().join(format!("trisearch-ros-{name}-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).map_err(|e| ImportError::Internal(e.to_string()))?;
+        let path = dir.join("map.yaml");
+        std::fs::write(&path, text).map_err(|e| ImportError::Internal(e.to_string()))?;
+        let map = read(&path);
+        let _ = std::fs::remove_dir_all(&dir);
+        map
+    }
+
+    #[test]
+    fn left_out_keys_take_nav2_defaults_and_unknown_keys_are_listed() {
+        let map = read_text(
+            "defaults",
+            "image: maps/a.pgm\nresolution: 0.05\norigin: [1, -2.5, 0.1]\nframe: map\n",
+        )
+        .expect("read");
+        assert!(map.image.ends_with("maps/a.pgm"));
+        assert_eq!(map.origin, [1.0, -2.5, 0.1]);
+        assert_eq!(
+            (map.occupied_thresh, map.free_thresh, map.negate),
+            (0.65, 0.25, false)
+        );
+        assert_eq!(map.ignored_keys, vec!["frame".to_owned()]);
+    }
+
+    #[test]
+    fn thresholds_out_of_order_or_range_and_raw_mode_are_refused_where_they_are() {
+        let base = "image: a.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n";
+        let message = |extra: &str| match read_text("refused", &format!("{base}{extra}")) {
+            Err(ImportError::Input(message)) => message,
+            other => panic!("{extra}: {other:?}"),
+        };
+        assert!(message("free_thresh: 0.7\n").contains(
+            "map.yaml:4:14: free_thresh: free_thresh (0.7) must not be above occupied_thresh (0.65)"
+        ));
+        assert!(
+            message("occupied_thresh: 1.5\n")
+                .contains(":4:18: occupied_thresh: expected a number from 0 to 1")
+        );
+        assert!(message("mode: raw\n").contains(":4:7: mode: expected trinary or scale"));
+        assert!(message("negate: 2\n").contains(":4:9: negate: expected 0 or 1"));
+        assert!(message("image: b.pgm\n").contains(":4:1: `image` is given twice"));
+    }
+}
