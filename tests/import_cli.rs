@@ -152,8 +152,27 @@ fn round_trip(world_name: &str, resolution_m: f64, tolerance_m: f64) {
         "{traced_m2} vs {pixel_area_m2}:\n{stderr}"
     );
 
-    let (perimeter_m, vertices) = boundary(&original);
-    let (simplified_perimeter_m, simplified_vertices) = boundary(&imported);
+    check_area_and_vertices(world_name, &original, &imported, resolution_m, tolerance_m);
+    assert_eq!(
+        imported.obstacles.len(),
+        original.obstacles.len(),
+        "{stderr}"
+    );
+    check_validates_and_runs(&out);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The free area within the bound above, and every vertex within w of the original
+/// boundary.
+fn check_area_and_vertices(
+    world_name: &str,
+    original: &World,
+    imported: &World,
+    resolution_m: f64,
+    tolerance_m: f64,
+) {
+    let (perimeter_m, vertices) = boundary(original);
+    let (simplified_perimeter_m, simplified_vertices) = boundary(imported);
     let w = resolution_m / 2f64.sqrt();
     let bound_m2 = 2.0 * w * perimeter_m
         + vertices as f64 * PI * w * w
@@ -161,7 +180,7 @@ fn round_trip(world_name: &str, resolution_m: f64, tolerance_m: f64) {
         + simplified_vertices as f64 * PI * tolerance_m * tolerance_m;
     let error_m2 = (imported.free_area_m2() - original.free_area_m2()).abs();
     eprintln!(
-        "{world_name}: free area {:.3} m² imported vs {:.3} m² (pixels {pixel_area_m2:.3} m²), off by {error_m2:.3} m², bound {bound_m2:.3} m²",
+        "{world_name}: free area {:.3} m² imported vs {:.3} m² off by {error_m2:.3} m², bound {bound_m2:.3} m²",
         imported.free_area_m2(),
         original.free_area_m2()
     );
@@ -171,35 +190,32 @@ fn round_trip(world_name: &str, resolution_m: f64, tolerance_m: f64) {
         imported.free_area_m2(),
         original.free_area_m2()
     );
-    assert_eq!(
-        imported.obstacles.len(),
-        original.obstacles.len(),
-        "{stderr}"
-    );
     // Every traced corner is a corner of a free pixel next to a blocked one, whose centres
     // lie on either side of the original boundary within w of the corner; simplification
     // only drops corners, and rounding to 1 mm moves them by < 1 mm.
-    for p in polygon_vertices(&imported) {
+    for p in polygon_vertices(imported) {
         let distance_m = original.boundary_distance(p);
         assert!(
             distance_m <= w + 1e-3,
             "{world_name}: vertex {p:?} is {distance_m} m from the original boundary"
         );
     }
+}
 
-    let validated = run_trisearch(["validate", path_str(&out)]);
+/// `trisearch validate` accepts the file and a 5 s `trisearch run` on it runs 5 s.
+fn check_validates_and_runs(out: &Path) {
+    let validated = run_trisearch(["validate", path_str(out)]);
     assert_eq!(
         validated.status.code(),
         Some(0),
         "{}",
         text(&validated.stderr)
     );
-    let run = run_trisearch(["run", path_str(&out), "--time-limit", "5", "--json"]);
+    let run = run_trisearch(["run", path_str(out), "--time-limit", "5", "--json"]);
     assert_eq!(run.status.code(), Some(0), "{}", text(&run.stderr));
     let summary: serde_json::Value = serde_json::from_slice(&run.stdout)
         .unwrap_or_else(|e| panic!("{e}: {}", text(&run.stdout)));
     assert_eq!(summary["sim_time_s"].as_f64(), Some(5.0), "{summary}");
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -360,15 +376,22 @@ fn assert_refused(args: &[&str], needles: &[&str]) {
     );
 }
 
-#[test]
-fn bad_maps_and_flags_exit_2_naming_the_file_or_flag() {
-    let dir = scratch("bad");
+/// A scratch folder holding `saver.pgm`, and a writer of more files in it.
+fn bad_inputs(tag: &str) -> (PathBuf, impl Fn(&str, &str) -> String) {
+    let dir = scratch(tag);
     write_pgm(&dir.join("saver.pgm"), &saver_rows());
-    let write = |name: &str, contents: &str| {
-        let path = dir.join(name);
+    let folder = dir.clone();
+    let write = move |name: &str, contents: &str| {
+        let path = folder.join(name);
         std::fs::write(&path, contents).unwrap_or_else(|e| panic!("{e}"));
         path.to_str().unwrap_or_default().to_owned()
     };
+    (dir, write)
+}
+
+#[test]
+fn bad_ros_map_files_exit_2_naming_the_file_and_line_and_column() {
+    let (dir, write) = bad_inputs("bad-ros");
     let no_image = write(
         "no-image.yaml",
         "image: nothere.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n",
@@ -405,7 +428,12 @@ fn bad_maps_and_flags_exit_2_naming_the_file_or_flag() {
         &[&yaml, "--resolution", "0.1"],
         &["--resolution", "good.yaml"],
     );
+    let _ = std::fs::remove_dir_all(&dir);
+}
 
+#[test]
+fn bad_bitmaps_and_flags_exit_2_naming_the_file_or_flag() {
+    let (dir, write) = bad_inputs("bad-bitmap");
     let pgm = dir.join("saver.pgm");
     let pgm = path_str(&pgm);
     assert_refused(&[pgm], &["saver.pgm", "--resolution", "--size"]);
@@ -419,6 +447,15 @@ fn bad_maps_and_flags_exit_2_naming_the_file_or_flag() {
     assert_refused(
         &[pgm, "--resolution", "0.1", "--from", "3.15,0.85"],
         &["--from 3.15,0.85", "occupied"],
+    );
+    // (0.15, 0.15) is free but 5 cm from the wall's pixels, within the default 7 cm.
+    assert_refused(
+        &[pgm, "--resolution", "0.1", "--from", "0.15,0.15"],
+        &[
+            "--from 0.15,0.15",
+            "within 0.07 m of a wall",
+            "--wall-thicken",
+        ],
     );
     assert_refused(
         &[pgm, "--resolution", "0.1", "--from", "-1,1"],
