@@ -153,6 +153,58 @@ pub fn area_inside_m2(region: &[Point], obstacle: &Obstacle) -> f64 {
     scan(region, std::slice::from_ref(obstacle), intersection_length)
 }
 
+/// The intersection of two sorted, disjoint interval lists.
+fn intersection(a: &[Interval], b: &[Interval]) -> Vec<Interval> {
+    let (mut i, mut j, mut out) = (0, 0, Vec::new());
+    while i < a.len() && j < b.len() {
+        let start = a[i].0.max(b[j].0);
+        let end = a[i].1.min(b[j].1);
+        if end > start {
+            out.push((start, end));
+        }
+        if a[i].1 < b[j].1 {
+            i += 1;
+        } else {
+            j += 1;
+        }
+    }
+    out
+}
+
+/// Free area (region minus the obstacles) inside `within` (a start area), m². Integrated
+/// over `within`'s height, so a small area in a large region is measured as finely as the
+/// region itself would be.
+pub fn free_area_within_m2(region: &[Point], obstacles: &[Obstacle], within: &Obstacle) -> f64 {
+    let mut heights = Vec::new();
+    critical_heights(within, &mut heights);
+    let (region_min, region_max) = y_range(region);
+    let within_min = heights.iter().copied().fold(f64::INFINITY, f64::min);
+    let within_max = heights.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let mut critical: Vec<f64> = region.iter().map(|p| p.y).collect();
+    critical.extend(heights);
+    for obstacle in obstacles {
+        critical_heights(obstacle, &mut critical);
+    }
+    let (mut inside, mut area_part, mut blocked) = (Vec::new(), Vec::new(), Vec::new());
+    integrate(
+        region_min.max(within_min),
+        region_max.min(within_max),
+        critical,
+        |y| {
+            inside.clear();
+            polygon_intervals(region, y, &mut inside);
+            area_part.clear();
+            obstacle_intervals(within, y, &mut area_part);
+            let both = intersection(&inside, &union(area_part.clone()));
+            blocked.clear();
+            for obstacle in obstacles {
+                obstacle_intervals(obstacle, y, &mut blocked);
+            }
+            length(&both) - intersection_length(&both, &union(blocked.clone()))
+        },
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -201,6 +253,28 @@ mod tests {
         );
         let inside = area_inside_m2(&region, &obstacles[0]);
         assert!((inside - 2.0).abs() < 1e-9, "{inside}");
+    }
+
+    #[test]
+    fn free_area_within_a_start_area_leaves_out_the_region_outside_and_the_obstacles() {
+        let region = rect(0.0, 0.0, 10.0, 10.0);
+        let obstacles = vec![Obstacle::Polygon(Polygon {
+            vertices: rect(1.0, 1.0, 2.0, 2.0),
+        })];
+        // A 4 × 4 square half outside the region, holding the 1 m² obstacle: 8 − 1 m².
+        let square = Obstacle::Polygon(Polygon {
+            vertices: rect(-2.0, 0.0, 2.0, 4.0),
+        });
+        let area = free_area_within_m2(&region, &obstacles, &square);
+        assert!((area - 7.0).abs() < 1e-9, "{area}");
+        // A small disc far from everything: its own area, finely integrated.
+        let disc = Obstacle::Circle {
+            center: p(7.0, 7.0),
+            radius_m: 0.5,
+        };
+        let area = free_area_within_m2(&region, &obstacles, &disc);
+        let expected = std::f64::consts::PI * 0.25;
+        assert!((area - expected).abs() < 1e-4, "{area} vs {expected}");
     }
 
     #[test]

@@ -90,6 +90,35 @@ pub fn edges(vertices: &[Point]) -> impl Iterator<Item = (Point, Point)> + '_ {
     (0..n).map(move |i| (vertices[i], vertices[(i + 1) % n]))
 }
 
+/// The convex hull of points, counter-clockwise, without collinear points (Andrew's
+/// monotone chain); fewer than 3 points for degenerate input.
+pub fn convex_hull(points: &[Point]) -> Vec<Point> {
+    let mut sorted: Vec<Point> = points.to_vec();
+    sorted.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    sorted.dedup();
+    if sorted.len() < 3 {
+        return sorted;
+    }
+    let mut hull: Vec<Point> = Vec::with_capacity(sorted.len() + 1);
+    for pass in [
+        &sorted[..],
+        &sorted.iter().rev().copied().collect::<Vec<_>>()[..],
+    ] {
+        let base = hull.len();
+        for &p in pass {
+            while hull.len() >= base + 2
+                && orient(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(p);
+        }
+        // The last point of a pass is the first of the next.
+        hull.pop();
+    }
+    hull
+}
+
 /// Why a vertex list is not a simple polygon.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum NotSimple {

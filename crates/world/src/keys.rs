@@ -350,8 +350,8 @@ mod tests {
     fn a_choice_needs_exactly_one_tag() {
         let found = problems(json!({
             "name": "x", "region": [[0, 0], [1, 0], [0, 1]],
-            "robots": {"count": 1, "poses": []},
-            "obstacles": [{}]
+            "robots": {"count": 1},
+            "obstacles": [{}, {"polygon": [], "circle": {"center": [0, 0], "radius": 1}}]
         }));
         assert_eq!(found.len(), 2, "{found:#?}");
         assert!(found[0].message.contains("empty object"));

@@ -28,6 +28,7 @@ pub mod spec;
 mod test_shapes;
 mod typecheck;
 mod validate;
+pub mod walls;
 
 pub use diagnostics::{Diagnostic, Diagnostics};
 pub use load::{SourceMap, load, load_with, parse_bytes, parse_str, parse_text, read_file};

@@ -24,6 +24,11 @@ pub const MAX_RAYS_PER_BEAM: u32 = 64;
 /// Smallest and largest robot radius, metres.
 pub const MIN_ROBOT_RADIUS_M: f64 = 0.02;
 pub const MAX_ROBOT_RADIUS_M: f64 = 5.0;
+/// Thinnest and thickest `wall` / `walls` obstacle, metres: thinner is a sheet, not a wall
+/// (and every piece keeps an area of at least its square); a thicker one is a block, to be
+/// drawn as a polygon.
+pub const MIN_WALL_THICKNESS_M: f64 = 0.01;
+pub const MAX_WALL_THICKNESS_M: f64 = 100.0;
 /// Longest sonar range, metres.
 pub const MAX_SONAR_RANGE_M: f64 = 100.0;
 /// Largest communication and sensing range, metres (the largest region fits in it).

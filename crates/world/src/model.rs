@@ -24,6 +24,10 @@ pub enum Obstacle {
     Circle { center: Point, radius_m: f64 },
 }
 
+/// Where robots placed at random start (`robots.start_area`): a polygon or a disc, the
+/// shapes an obstacle has, so it shares their geometry (contains, bounding box, areas).
+pub type StartArea = Obstacle;
+
 /// A robot's start pose in world coordinates. Heading in radians, counter-clockwise from +x.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Pose {
@@ -76,7 +80,7 @@ impl World {
         obstacles: Vec<Obstacle>,
         robot_poses: Vec<Pose>,
     ) -> World {
-        let robots_as_given = RobotsSpec::Poses(
+        let robots_as_given = RobotsSpec::at_poses(
             robot_poses
                 .iter()
                 .map(|p| [p.x_m, p.y_m, p.heading_rad.to_degrees()])

@@ -9,7 +9,7 @@ use crate::spec::{Mission, RobotsSpec, WorldFile};
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Overrides {
     /// `--robots N`: N robots at random poses drawn from the seed, replacing the file's
-    /// `robots` (explicit poses included).
+    /// count (in the file's start area, if it has one) or its explicit poses.
     pub robots: Option<u32>,
     /// `--seed S`.
     pub seed: Option<u64>,
@@ -28,8 +28,16 @@ impl Overrides {
     /// problem with one names the flag instead of a line of the file.
     pub fn apply(&self, file: &mut WorldFile, source: &mut SourceMap) {
         if let Some(count) = self.robots {
-            file.robots = RobotsSpec::Count(count);
-            source.mark_overridden("robots", format!("--robots {count}"));
+            let flag = format!("--robots {count}");
+            if file.robots.poses.is_some() {
+                file.robots = RobotsSpec::random(count);
+                source.mark_overridden("robots", flag);
+            } else {
+                // Only the count is the flag's: a start area stays the file's, where its
+                // problems are shown.
+                file.robots.count = Some(count);
+                source.mark_overridden("robots.count", flag);
+            }
         }
         if let Some(seed) = self.seed {
             file.seed = Some(seed);

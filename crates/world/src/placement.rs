@@ -6,13 +6,16 @@
 //! `comm_range_m` of one already placed, so the radio graph of the start poses is connected.
 //! The paper assumes a connected team (Assumption 2.2); a random team that starts split
 //! would make stage 1 end on several grids by construction. Explicit `poses` may be split.
+//!
+//! With a start area (`{"count": n, "start_area": ...}`) the centres are drawn in the area
+//! instead (the bodies may overhang its edge), under the same rules and from the same stream.
 
 use std::collections::HashMap;
 
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
 
-use crate::model::{Point, Pose, World};
+use crate::model::{Point, Pose, StartArea, World};
 
 /// Gap kept between a placed robot's body and any wall, metres, so that it can turn.
 pub const WALL_GAP_M: f64 = 0.1;
@@ -99,8 +102,52 @@ pub fn place_random(
     radius_m: f64,
     seed: u64,
 ) -> Result<Vec<Pose>, PlacementFailure> {
+    place_random_in(world, None, count, radius_m, seed)
+}
+
+/// Where candidates are drawn: uniformly in a box, kept when inside the area (if any).
+struct Candidates<'a> {
+    min: Point,
+    max: Point,
+    area: Option<&'a StartArea>,
+}
+
+impl<'a> Candidates<'a> {
+    /// The region's bounding box, or the part of it the start area's box covers (so that
+    /// no draw is wasted where the region is not).
+    fn new(world: &World, area: Option<&'a StartArea>) -> Self {
+        let (mut min, mut max) = world.region.bounding_box();
+        if let Some(area) = area {
+            let (amin, amax) = area.bounding_box();
+            min = Point::new(min.x.max(amin.x), min.y.max(amin.y));
+            max = Point::new(max.x.min(amax.x), max.y.min(amax.y));
+        }
+        Self { min, max, area }
+    }
+
+    fn draw(&self, rng: &mut Pcg64) -> (Point, f64) {
+        let x = self.min.x + rng.random::<f64>() * (self.max.x - self.min.x);
+        let y = self.min.y + rng.random::<f64>() * (self.max.y - self.min.y);
+        let heading = (rng.random::<f64>() * 2.0 - 1.0) * std::f64::consts::PI;
+        (Point::new(x, y), heading)
+    }
+
+    fn admits(&self, p: Point) -> bool {
+        self.area.is_none_or(|area| area.contains(p))
+    }
+}
+
+/// Draws `count` poses for robots of `radius_m` in `world`'s free space, their centres in
+/// `area` when one is given. The world's `robot_poses` are ignored.
+pub fn place_random_in(
+    world: &World,
+    area: Option<&StartArea>,
+    count: usize,
+    radius_m: f64,
+    seed: u64,
+) -> Result<Vec<Pose>, PlacementFailure> {
     let mut rng = placement_rng(seed);
-    let (min, max) = world.region.bounding_box();
+    let candidates = Candidates::new(world, area);
     let wall_clearance = radius_m + WALL_GAP_M;
     let spacing = spacing_m(radius_m);
     let budget = attempt_budget(count);
@@ -118,11 +165,8 @@ pub fn place_random(
             });
         }
         attempts += 1;
-        let x = min.x + rng.random::<f64>() * (max.x - min.x);
-        let y = min.y + rng.random::<f64>() * (max.y - min.y);
-        let heading = (rng.random::<f64>() * 2.0 - 1.0) * std::f64::consts::PI;
-        let p = Point::new(x, y);
-        let far_from_walls = world.clearance(p) >= wall_clearance;
+        let (p, heading) = candidates.draw(&mut rng);
+        let far_from_walls = candidates.admits(p) && world.clearance(p) >= wall_clearance;
         let in_range_of_team = poses.is_empty()
             || poses
                 .iter()
@@ -130,11 +174,32 @@ pub fn place_random(
         if far_from_walls && buckets.far_from_all(p, spacing) && in_range_of_team {
             buckets.insert(p);
             poses.push(Pose {
-                x_m: x,
-                y_m: y,
+                x_m: p.x,
+                y_m: p.y,
                 heading_rad: heading,
             });
         }
     }
     Ok(poses)
+}
+
+/// Most robots of `radius_m` whose centres could lie in `area` at all: discs of half the
+/// spacing round the centres are disjoint and lie in the area's convex hull grown by half
+/// the spacing, so their total area is at most that one's. A necessary bound (it ignores
+/// walls), so a team above it is refused without drawing, and no team below it is.
+pub fn max_team_in(area: &StartArea, radius_m: f64) -> usize {
+    let half_m = spacing_m(radius_m) / 2.0;
+    let grown_m2 = match area {
+        StartArea::Circle { radius_m, .. } => std::f64::consts::PI * (radius_m + half_m).powi(2),
+        StartArea::Polygon(polygon) => {
+            let hull = crate::geometry::convex_hull(&polygon.vertices);
+            let perimeter_m: f64 = crate::geometry::edges(&hull)
+                .map(|(a, b)| (b - a).norm())
+                .sum();
+            crate::geometry::signed_area(&hull).abs()
+                + perimeter_m * half_m
+                + std::f64::consts::PI * half_m * half_m
+        }
+    };
+    (grown_m2 / (std::f64::consts::PI * half_m * half_m)).floor() as usize
 }

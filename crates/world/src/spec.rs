@@ -72,9 +72,12 @@ pub mod defaults {
     pub const MAX_SPEED_M_S: f64 = 0.4;
     pub const TIME_LIMIT_S: f64 = 3600.0;
     pub const SEED: u64 = 1;
+    /// Thickness of a `wall` or `walls` obstacle, metres: an interior partition (docs/world-format.md).
+    pub const WALL_THICKNESS_M: f64 = 0.1;
 }
 
-/// An obstacle: `{"polygon": [[x, y], ...]}` or `{"circle": {"center": [x, y], "radius": r}}`.
+/// An obstacle: `{"polygon": [[x, y], ...]}`, `{"circle": {"center": [x, y], "radius": r}}`,
+/// `{"wall": {"from": [x, y], "to": [x, y]}}` or `{"walls": {"path": [[x, y], ...]}}`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum ObstacleSpec {
@@ -82,6 +85,11 @@ pub enum ObstacleSpec {
     Polygon(Vec<PointSpec>),
     /// A disc.
     Circle(CircleSpec),
+    /// A straight wall from one point to another, with optional doors.
+    Wall(WallSpec),
+    /// A wall along a path of points (a room's outline, an L-shaped corridor), with
+    /// optional doors.
+    Walls(WallPathSpec),
 }
 
 /// A disc obstacle.
@@ -94,15 +102,97 @@ pub struct CircleSpec {
     pub radius: f64,
 }
 
-/// The team.
+/// A straight wall: `thickness_m` thick, centred on the line from `from` to `to`, its ends
+/// squared off half the thickness beyond the two points.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(rename_all = "snake_case", deny_unknown_fields)]
-pub enum RobotsSpec {
-    /// Number of robots (≥ 1), placed at random free poses drawn from `seed`, with
-    /// clearance from walls and from each other.
-    Count(u32),
+#[serde(deny_unknown_fields)]
+pub struct WallSpec {
+    /// One end `[x, y]` of the wall's centre line, metres.
+    pub from: PointSpec,
+    /// The other end `[x, y]`, metres.
+    pub to: PointSpec,
+    /// Thickness, metres, centred on the line. Default 0.1.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thickness_m: Option<f64>,
+    /// Gaps cut into the wall. Default: none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub doors: Vec<DoorSpec>,
+}
+
+/// A wall along a path: one straight stretch per pair of consecutive points, each
+/// `thickness_m` thick and centred on its line, squared off half the thickness beyond its
+/// points so that corners close. A path whose last point is its first is a closed outline.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct WallPathSpec {
+    /// At least 2 points `[x, y]` of the wall's centre line, metres.
+    pub path: Vec<PointSpec>,
+    /// Thickness, metres, centred on the line. Default 0.1.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thickness_m: Option<f64>,
+    /// Gaps cut into the wall, each within one straight stretch. Default: none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub doors: Vec<DoorSpec>,
+}
+
+/// A door: a gap `width_m` wide in a wall, centred at `at`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct DoorSpec {
+    /// Centre `[x, y]` of the gap, metres: a point on the wall (within half its thickness
+    /// of the centre line).
+    pub at: PointSpec,
+    /// Width of the gap along the wall, metres, > 0.
+    pub width_m: f64,
+}
+
+/// The team: `{"count": n}` robots placed at random (anywhere in the free space, or in a
+/// `start_area`), or explicit `{"poses": [[x, y, heading_deg], ...]}`. Give `count` or
+/// `poses`, not both.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RobotsSpec {
+    /// Number of robots (1 to 1000), placed at random free poses drawn from `seed`, with
+    /// clearance from walls and from each other, the team connected by radio.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub count: Option<u32>,
+    /// Where the `count` robots are placed: a polygon `[[x, y], ...]` or a circle
+    /// `{"center": [x, y], "radius": r}`; the robots' centres lie inside it. Default: the
+    /// whole free space.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub start_area: Option<StartAreaSpec>,
     /// Explicit start poses `[x, y, heading_deg]`.
-    Poses(Vec<[f64; 3]>),
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub poses: Option<Vec<[f64; 3]>>,
+}
+
+impl RobotsSpec {
+    /// `{"count": n}`: n robots anywhere in the free space.
+    pub fn random(count: u32) -> Self {
+        Self {
+            count: Some(count),
+            ..Self::default()
+        }
+    }
+
+    /// `{"poses": [...]}`.
+    pub fn at_poses(poses: Vec<[f64; 3]>) -> Self {
+        Self {
+            poses: Some(poses),
+            ..Self::default()
+        }
+    }
+}
+
+/// Where randomly placed robots start: a polygon `[[x, y], ...]` or a circle
+/// `{"center": [x, y], "radius": r}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(untagged)]
+pub enum StartAreaSpec {
+    /// A simple polygon of at least 3 vertices `[x, y]` in metres.
+    Polygon(Vec<PointSpec>),
+    /// A disc.
+    Circle(CircleSpec),
 }
 
 /// What the team does.

@@ -94,7 +94,7 @@ fn random_placement_is_deterministic_and_keeps_clearance() {
         for name in ["paper-528", "experiment-16", "open-400"] {
             let mut f = file(name);
             f.seed = Some(seed);
-            f.robots = RobotsSpec::Count(8);
+            f.robots = RobotsSpec::random(8);
             let a = World::from_file(f.clone()).unwrap_or_else(|d| panic!("seed {seed}: {d}"));
             let b = World::from_file(f).unwrap_or_else(|d| panic!("seed {seed}: {d}"));
             assert_eq!(

@@ -2,14 +2,17 @@
 //! [`World`] whose invariants hold, collecting every problem on the way.
 
 mod numbers;
+mod obstacles;
 mod robots;
 mod shapes;
 mod sizes;
+mod start_area;
+mod walls;
 
 use crate::diagnostics::{Diagnostics, Problem};
 use crate::limits::{MAX_ROBOT_RADIUS_M, MIN_ROBOT_RADIUS_M};
 use crate::load::SourceMap;
-use crate::model::{Obstacle, World};
+use crate::model::{Obstacle, Polygon, World};
 use crate::spec::{Mission, RobotSpec, WorldFile, defaults};
 
 impl World {
@@ -31,7 +34,8 @@ impl World {
 /// Validates and resolves a file.
 pub(crate) fn build(file: WorldFile) -> Result<World, Vec<Problem>> {
     let mut problems = Vec::new();
-    let robot_count = robots::count(&file.robots, &mut problems);
+    let team = robots::team(&file.robots, &mut problems);
+    let robot_count = team.and_then(|team| robots::count(team, &mut problems));
     numbers::check(&file, robot_count, &mut problems);
     if !sizes::check_lists(&file, robot_count, &mut problems) {
         return Err(problems);
@@ -41,32 +45,40 @@ pub(crate) fn build(file: WorldFile) -> Result<World, Vec<Problem>> {
         problems.push(Problem::new("name", "the name must not be empty"));
     }
     let region = shapes::polygon("region", "the region", &file.region, &mut problems);
-    let mut obstacles: Vec<Obstacle> = Vec::with_capacity(file.obstacles.len());
-    let mut obstacles_ok = true;
-    for (i, spec) in file.obstacles.iter().enumerate() {
-        match shapes::obstacle(i, spec, &mut problems) {
-            Some(obstacle) => {
-                if let Some(region) = &region {
-                    shapes::check_inside(i, region, &obstacle, &mut problems);
-                }
-                obstacles.push(obstacle);
-            }
-            None => obstacles_ok = false,
-        }
-    }
+    let expanded = obstacles::expand(&file.obstacles, region.as_ref(), &mut problems);
     if file.mission == Mission::Targets && file.targets.is_empty() {
         problems.push(Problem::new(
             "mission",
             "mission `targets` ends when every target is found, so `targets` must list at least one point [x, y]",
         ));
     }
+    let free_space_known = region.is_some() && expanded.all_valid;
+    let mut world = unresolved(&file, region, expanded.obstacles);
 
-    let robot = file.robot.clone().unwrap_or_default();
+    // What follows needs the free space: only with a valid region and obstacles.
+    if free_space_known {
+        let context = Context {
+            file: &file,
+            owners: &expanded.owners,
+            team: team.filter(|_| robot_count.is_some()),
+        };
+        check_free_space(&context, &mut world, &mut problems);
+    }
+
+    if problems.is_empty() {
+        Ok(world)
+    } else {
+        Err(problems)
+    }
+}
+
+/// The world with every default filled in, before targets and start poses are resolved.
+fn unresolved(file: &WorldFile, region: Option<Polygon>, obstacles: Vec<Obstacle>) -> World {
     let grid_side_m = file.grid_side_m.unwrap_or(defaults::GRID_SIDE_M);
-    let mut world = World {
+    World {
         name: file.name.clone(),
         description: file.description.clone(),
-        region: region.clone().unwrap_or(crate::model::Polygon {
+        region: region.unwrap_or(Polygon {
             vertices: Vec::new(),
         }),
         obstacles,
@@ -80,31 +92,23 @@ pub(crate) fn build(file: WorldFile) -> Result<World, Vec<Problem>> {
         max_speed_m_s: file.max_speed_m_s.unwrap_or(defaults::MAX_SPEED_M_S),
         time_limit_s: file.time_limit_s.unwrap_or(defaults::TIME_LIMIT_S),
         seed: file.seed.unwrap_or(defaults::SEED),
-        robot,
+        robot: file.robot.clone().unwrap_or_default(),
         radio: file.radio.clone().unwrap_or_default(),
         faults: file.faults.clone().unwrap_or_default(),
-    };
-
-    // What follows needs the free space: only with a valid region and obstacles.
-    if region.is_some() && obstacles_ok {
-        check_free_space(&file, &mut world, robot_count.is_some(), &mut problems);
     }
+}
 
-    if problems.is_empty() {
-        Ok(world)
-    } else {
-        Err(problems)
-    }
+/// What the free-space checks need besides the world: the file, which obstacle of the file
+/// each of the model's is (part of: a wall is several), and the team when its size is valid.
+struct Context<'a> {
+    file: &'a WorldFile,
+    owners: &'a [usize],
+    team: Option<robots::Team<'a>>,
 }
 
 /// The checks that need the free space: some is left, targets in it, the grid and ranges
 /// against the robot and the area, and the start poses (when the team size is valid).
-fn check_free_space(
-    file: &WorldFile,
-    world: &mut World,
-    count_ok: bool,
-    problems: &mut Vec<Problem>,
-) {
+fn check_free_space(context: &Context<'_>, world: &mut World, problems: &mut Vec<Problem>) {
     let free_area_m2 = world.free_area_m2();
     let free_ok = free_area_m2 > 0.0;
     if !free_ok {
@@ -113,14 +117,14 @@ fn check_free_space(
             "the obstacles cover the whole region: there is no free space",
         ));
     }
-    world.targets = robots::targets(&file.targets, world, problems);
+    world.targets = robots::targets(&context.file.targets, world, context.owners, problems);
     let radius_ok = robot_radius_ok(&world.robot);
     if free_ok && radius_ok {
         sizes::check_scales(world, free_area_m2, problems);
     }
-    if free_ok && count_ok && radius_ok {
+    if let (true, true, Some(team)) = (free_ok, radius_ok, context.team) {
         let radius_m = world.robot.radius_m;
-        world.robot_poses = robots::resolve(&file.robots, world, radius_m, problems);
+        world.robot_poses = robots::resolve(team, world, context.owners, radius_m, problems);
         if problems.is_empty() {
             robots::check_targets_searchable(world, problems);
         }

@@ -29,6 +29,22 @@ pub(crate) fn show(value: f64) -> String {
     }
 }
 
+/// A computed length as a message shows it: to the millimetre, no trailing zeros.
+pub(crate) fn metres(value: f64) -> String {
+    let text = format!("{value:.3}");
+    let text = text.trim_end_matches('0').trim_end_matches('.');
+    if text == "-0" {
+        "0".to_owned()
+    } else {
+        text.to_owned()
+    }
+}
+
+/// A computed point `[x, y]` as a message shows it.
+pub(crate) fn point_text(p: crate::model::Point) -> String {
+    format!("[{}, {}]", metres(p.x), metres(p.y))
+}
+
 fn with_unit(unit: &str) -> String {
     if unit.is_empty() {
         String::new()

@@ -1,6 +1,6 @@
 //! The region and the obstacles: vertex counts, finite coordinates, positive area,
-//! simplicity, and obstacles that miss the region altogether. Valid polygons come out
-//! counter-clockwise.
+//! simplicity, circles, and whether an obstacle has area inside the region. Valid polygons
+//! come out counter-clockwise.
 
 use crate::area;
 use crate::diagnostics::Problem;
@@ -8,7 +8,7 @@ use crate::geometry::{NotSimple, check_simple, signed_area};
 use crate::limits::MAX_POLYGON_VERTICES;
 use crate::model::{Obstacle, Point, Polygon};
 use crate::spans::{child_index, child_key};
-use crate::spec::{ObstacleSpec, PointSpec};
+use crate::spec::{CircleSpec, PointSpec};
 
 /// Below this a polygon's area counts as zero, m² (a 1 mm × 1 mm square).
 const MIN_AREA_M2: f64 = 1e-6;
@@ -20,7 +20,7 @@ pub(crate) const MIN_CIRCLE_RADIUS_M: f64 = 0.001;
 /// enough that areas and distances never overflow.
 pub(crate) const MAX_COORD_M: f64 = 1e6;
 
-fn coordinate_ok(v: f64) -> bool {
+pub(crate) fn coordinate_ok(v: f64) -> bool {
     v.is_finite() && v.abs() <= MAX_COORD_M
 }
 
@@ -105,72 +105,50 @@ pub(crate) fn polygon(
     Some(Polygon { vertices })
 }
 
-/// Checks one obstacle on its own (not yet against the region).
-pub(crate) fn obstacle(
-    index: usize,
-    spec: &ObstacleSpec,
+/// Checks a circle at `path` (`obstacles[2].circle`, `robots.start_area`).
+pub(crate) fn circle(
+    path: &str,
+    circle: &CircleSpec,
     problems: &mut Vec<Problem>,
 ) -> Option<Obstacle> {
-    let path = child_index("obstacles", index);
-    match spec {
-        ObstacleSpec::Polygon(points) => {
-            let path = child_key(&path, "polygon");
-            polygon(&path, "an obstacle polygon", points, problems).map(Obstacle::Polygon)
-        }
-        ObstacleSpec::Circle(circle) => {
-            let path = child_key(&path, "circle");
-            let [x, y] = circle.center;
-            let mut ok = true;
-            if !(coordinate_ok(x) && coordinate_ok(y)) {
-                problems.push(Problem::new(
-                    child_key(&path, "center"),
-                    format!(
-                        "centre coordinates must be finite numbers within ±{MAX_COORD_M} m (got [{x}, {y}])"
-                    ),
-                ));
-                ok = false;
-            }
-            let radius = circle.radius;
-            if !(coordinate_ok(radius) && radius > 0.0) {
-                problems.push(Problem::new(
-                    child_key(&path, "radius"),
-                    format!(
-                        "radius must be a finite number > 0 m and ≤ {MAX_COORD_M} m (got {radius})"
-                    ),
-                ));
-                ok = false;
-            } else if radius < MIN_CIRCLE_RADIUS_M {
-                // Its area would count as none, and it would be called "outside".
-                problems.push(Problem::new(
-                    child_key(&path, "radius"),
+    let [x, y] = circle.center;
+    let mut ok = true;
+    if !(coordinate_ok(x) && coordinate_ok(y)) {
+        problems.push(Problem::new(
+            child_key(path, "center"),
+            format!(
+                "centre coordinates must be finite numbers within ±{MAX_COORD_M} m (got [{x}, {y}])"
+            ),
+        ));
+        ok = false;
+    }
+    let radius = circle.radius;
+    if !(coordinate_ok(radius) && radius > 0.0) {
+        problems.push(Problem::new(
+            child_key(path, "radius"),
+            format!("radius must be a finite number > 0 m and ≤ {MAX_COORD_M} m (got {radius})"),
+        ));
+        ok = false;
+    } else if radius < MIN_CIRCLE_RADIUS_M {
+        // Its area would count as none, and it would be called "outside".
+        problems.push(Problem::new(
+                    child_key(path, "radius"),
                     format!(
                         "radius {radius} m is too small: a circle obstacle needs a radius ≥ {MIN_CIRCLE_RADIUS_M} m"
                     ),
                 ));
-                ok = false;
-            }
-            ok.then(|| Obstacle::Circle {
-                center: Point::new(x, y),
-                radius_m: radius,
-            })
-        }
+        ok = false;
     }
+    ok.then(|| Obstacle::Circle {
+        center: Point::new(x, y),
+        radius_m: radius,
+    })
 }
 
-/// Reports an obstacle that has no area inside the region.
-pub(crate) fn check_inside(
-    index: usize,
-    region: &Polygon,
-    obstacle: &Obstacle,
-    problems: &mut Vec<Problem>,
-) {
+/// Whether an obstacle has some area inside the region.
+pub(crate) fn has_area_inside(region: &Polygon, obstacle: &Obstacle) -> bool {
     let (min, max) = obstacle.bounding_box();
     let (rmin, rmax) = region.bounding_box();
     let boxes_apart = max.x <= rmin.x || min.x >= rmax.x || max.y <= rmin.y || min.y >= rmax.y;
-    if boxes_apart || area::area_inside_m2(&region.vertices, obstacle) < MIN_AREA_M2 {
-        problems.push(Problem::new(
-            child_index("obstacles", index),
-            "the obstacle lies wholly outside the region; move it inside (it may cross the boundary) or remove it",
-        ));
-    }
+    !boxes_apart && area::area_inside_m2(&region.vertices, obstacle) >= MIN_AREA_M2
 }

@@ -18,27 +18,27 @@ pub(crate) fn check_lists(
     problems: &mut Vec<Problem>,
 ) -> bool {
     let before = problems.len();
-    let obstacles = file.obstacles.len();
+    // A wall counts as the rectangles it becomes: the model's obstacles are what every
+    // query loops over, and a world written back (World::to_file) lists them.
+    let obstacles: usize = file.obstacles.iter().map(|o| model_size(o).0).sum();
     if obstacles > MAX_OBSTACLES {
+        let walls = if obstacles > file.obstacles.len() {
+            " (a wall counts once for each stretch and once more for each door)"
+        } else {
+            ""
+        };
         problems.push(Problem::new(
             "obstacles",
-            format!("{obstacles} obstacles; at most {MAX_OBSTACLES} are allowed"),
+            format!("{obstacles} obstacles{walls}; at most {MAX_OBSTACLES} are allowed"),
         ));
     }
-    let polygon_vertices: usize = file
-        .obstacles
-        .iter()
-        .map(|o| match o {
-            ObstacleSpec::Polygon(points) => points.len(),
-            ObstacleSpec::Circle(_) => 0,
-        })
-        .sum();
+    let polygon_vertices: usize = file.obstacles.iter().map(|o| model_size(o).1).sum();
     let total = file.region.len() + polygon_vertices;
     if total > MAX_TOTAL_VERTICES {
         problems.push(Problem::new(
             "region",
             format!(
-                "the region and the obstacle polygons have {total} vertices together; at most {MAX_TOTAL_VERTICES} are allowed"
+                "the region and the obstacle polygons have {total} vertices together (4 for each rectangle of a wall); at most {MAX_TOTAL_VERTICES} are allowed"
             ),
         ));
     }
@@ -63,6 +63,20 @@ pub(crate) fn check_lists(
         ));
     }
     problems.len() == before
+}
+
+/// How many obstacles and polygon vertices a file's obstacle is in the model.
+fn model_size(obstacle: &ObstacleSpec) -> (usize, usize) {
+    let wall = |points: usize, doors: usize| {
+        let pieces = crate::walls::piece_count(points, doors);
+        (pieces, 4 * pieces)
+    };
+    match obstacle {
+        ObstacleSpec::Polygon(points) => (1, points.len()),
+        ObstacleSpec::Circle(_) => (1, 0),
+        ObstacleSpec::Wall(spec) => wall(2, spec.doors.len()),
+        ObstacleSpec::Walls(spec) => wall(spec.path.len(), spec.doors.len()),
+    }
 }
 
 /// The grid side and the communication range against the robot and the area; needs a
