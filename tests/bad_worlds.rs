@@ -1,9 +1,27 @@
 //! Every file of tests/bad-worlds/ is refused by `trisearch validate` with exit code 2, no
-//! panic, and a message containing each line of its `.expected` file.
+//! panic, and a message containing each line of its `.expected` file, none of them in
+//! serde's words.
 
 use std::path::Path;
 
 use e2e_support::{repo_root, run_trisearch};
+
+/// serde's vocabulary, which means nothing to a world-file author (its type names,
+/// variants, maps and sequences).
+const JARGON: [&str; 12] = [
+    "invalid type",
+    "invalid value",
+    "invalid length",
+    "string or map",
+    "untagged",
+    "variant",
+    "struct ",
+    "sequence",
+    "u32",
+    "f64",
+    "Spec",
+    "missing field",
+];
 
 #[test]
 fn every_bad_world_is_refused_with_its_expected_message() {
@@ -54,6 +72,9 @@ fn check(file: &Path) -> Result<(), String> {
     }
     if stdout.contains("ok ") {
         problems.push("it printed an `ok` line".to_owned());
+    }
+    if let Some(word) = JARGON.iter().find(|word| all.contains(*word)) {
+        problems.push(format!("it speaks serde: `{word}`"));
     }
     for wanted in expected.lines().map(str::trim).filter(|l| !l.is_empty()) {
         if !all.contains(wanted) {

@@ -175,6 +175,19 @@ impl<'s> Walker<'s> {
         }
     }
 
+    /// Whether some alternative of a choice (looking through nested choices) is a list.
+    fn takes_lists(&self, variants: &'s [Value], depth: usize) -> bool {
+        variants.iter().any(|variant| {
+            let variant = self.resolve(variant);
+            let nested = variant.get("oneOf").or_else(|| variant.get("anyOf"));
+            variant.get("items").is_some()
+                || variant.get("type") == Some(&Value::from("array"))
+                || nested
+                    .and_then(Value::as_array)
+                    .is_some_and(|n| depth < 8 && self.takes_lists(n, depth + 1))
+        })
+    }
+
     fn walk(&mut self, value: &Value, schema: &'s Value, path: &str) {
         let schema = self.resolve(schema);
         if let Some(variants) = schema
@@ -184,6 +197,14 @@ impl<'s> Walker<'s> {
         {
             let mut objects: Vec<&'s Value> = Vec::new();
             self.object_variants(variants, &mut objects, 0);
+            let takes_lists = self.takes_lists(variants, 0);
+            if let (Value::Array(_), [object], false) = (value, objects.as_slice(), takes_lists) {
+                self.problems.push(Problem::new(
+                    path,
+                    crate::expected::not_an_object(path, value, object),
+                ));
+                return;
+            }
             if let (Value::Object(map), false) = (value, objects.is_empty()) {
                 if objects.len() == 1 {
                     self.walk_object(map, objects[0], path);
@@ -202,6 +223,13 @@ impl<'s> Walker<'s> {
                     for (i, item) in items.iter().enumerate() {
                         self.walk(item, item_schema, &child_index(path, i));
                     }
+                } else if schema.get("properties").is_some() {
+                    // serde would read the list's items as the object's keys in order and
+                    // report the first that does not fit, somewhere inside the list.
+                    self.problems.push(Problem::new(
+                        path,
+                        crate::expected::not_an_object(path, value, schema),
+                    ));
                 }
             }
             _ => {}
@@ -286,11 +314,14 @@ impl<'s> Walker<'s> {
         let renamed = RENAMED
             .iter()
             .find(|(at, old, _)| *at == path && *old == key);
-        let hint = match (renamed, suggest(key, allowed)) {
+        let mut hint = match (renamed, suggest(key, allowed)) {
             (Some((_, _, now)), _) => format!("; it was replaced by {now}"),
             (None, Some(best)) => format!("; did you mean `{best}`?"),
             (None, None) => String::new(),
         };
+        if renamed.is_none() {
+            hint.push_str(&elsewhere(self.root, key, &crate::expected::pattern(path)));
+        }
         self.problems.push(Problem::at_key(
             child_key(path, key),
             format!(
@@ -299,6 +330,101 @@ impl<'s> Walker<'s> {
             ),
         ));
     }
+}
+
+/// Where else `key` is a key of the format (sections as [`crate::expected::pattern`]
+/// writes them: `radio`, `faults.crashes[]`, `` for the top level), in schema order.
+fn sections_with_key(root: &Value, key: &str) -> Vec<String> {
+    let mut found = Vec::new();
+    collect_sections(root, root, key, "", 0, &mut found);
+    found.dedup();
+    found
+}
+
+fn collect_sections(
+    root: &Value,
+    schema: &Value,
+    key: &str,
+    path: &str,
+    depth: usize,
+    found: &mut Vec<String>,
+) {
+    if depth > 32 {
+        return;
+    }
+    let mut schema = schema;
+    for _ in 0..16 {
+        let Some(name) = schema
+            .get("$ref")
+            .and_then(Value::as_str)
+            .and_then(|r| r.strip_prefix("#/$defs/"))
+        else {
+            break;
+        };
+        match root.get("$defs").and_then(|defs| defs.get(name)) {
+            Some(target) => schema = target,
+            None => return,
+        }
+    }
+    for choice in ["oneOf", "anyOf"] {
+        for variant in schema
+            .get(choice)
+            .and_then(Value::as_array)
+            .into_iter()
+            .flatten()
+        {
+            collect_sections(root, variant, key, path, depth + 1, found);
+        }
+    }
+    if let Some(properties) = schema.get("properties").and_then(Value::as_object) {
+        if properties.contains_key(key) && !found.iter().any(|f| f == path) {
+            found.push(path.to_owned());
+        }
+        for (name, child) in properties {
+            collect_sections(root, child, key, &child_key(path, name), depth + 1, found);
+        }
+    }
+    if let Some(items) = schema.get("items").filter(|i| i.is_object()) {
+        collect_sections(root, items, key, &format!("{path}[]"), depth + 1, found);
+    }
+}
+
+/// "; `partitions` is a key of `radio`: ..." when the key belongs to another section.
+fn elsewhere(root: &Value, key: &str, here: &str) -> String {
+    let mut sections: Vec<String> = sections_with_key(root, key)
+        .into_iter()
+        .filter(|s| s != here)
+        .collect();
+    // Nearest first: the sections sharing most of this one's path.
+    let shared = |s: &String| {
+        s.chars()
+            .zip(here.chars())
+            .take_while(|(a, b)| a == b)
+            .count()
+    };
+    sections.sort_by_key(|s| std::cmp::Reverse(shared(s)));
+    sections.truncate(3);
+    let shown = |section: &str| section.replace("[]", "[i]");
+    let Some(first) = sections.first() else {
+        return String::new();
+    };
+    let spelled = |section: &str| match section {
+        "" => format!("`{key}` at the top level"),
+        s => match s.strip_suffix("[]") {
+            Some(list) => format!("`{key}` in each entry of `{}`", shown(list)),
+            None => format!("`{}.{key}`", shown(s)),
+        },
+    };
+    let what = match first.strip_suffix("[]") {
+        _ if first.is_empty() => "a top-level key".to_owned(),
+        Some(list) => format!("a key of the entries of `{}`", shown(list)),
+        None => format!("a key of `{}`", shown(first)),
+    };
+    let places: Vec<String> = sections.iter().map(|s| spelled(s)).collect();
+    format!(
+        "; `{key}` is {what}, not of this section: it belongs as {}",
+        places.join(" or ")
+    )
 }
 
 #[cfg(test)]
@@ -382,6 +508,30 @@ mod tests {
                 "name": null, "comm_rnage_m": null, "robot": {},
                 "faults": {"crashes": [{"robot": 0, "at_s": null}]}
             })
+        );
+    }
+
+    #[test]
+    fn a_key_of_another_section_says_where_it_belongs() {
+        let found = problems(json!({
+            "name": "x", "region": [[0, 0], [1, 0], [0, 1]], "robots": {"count": 1},
+            "faults": {"partitions": []}, "radius_m": 0.3,
+            "radio": {"line_of_sight": true, "at_s": 1}
+        }));
+        let messages: Vec<&str> = found.iter().map(|p| p.message.as_str()).collect();
+        assert_eq!(messages.len(), 3, "{found:#?}");
+        assert!(messages.iter().any(|m| m.contains("`partitions` is a key of `radio`, not of this section: it belongs as `radio.partitions`")), "{messages:?}");
+        assert!(
+            messages
+                .iter()
+                .any(|m| m.contains("it belongs as `robot.radius_m`")),
+            "{messages:?}"
+        );
+        assert!(
+            messages
+                .iter()
+                .any(|m| m.contains("`at_s` in each entry of `faults.crashes`")),
+            "{messages:?}"
         );
     }
 

@@ -10,6 +10,7 @@
 mod area;
 mod config;
 pub mod diagnostics;
+mod expected;
 mod free_space;
 pub mod geometry;
 mod keys;

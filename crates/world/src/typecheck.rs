@@ -1,14 +1,17 @@
 //! Type checks: each top-level key (and each element of the list-valued ones) is
 //! deserialized on its own, so that wrong types in several places are all reported, each
-//! with the full JSON path serde_path_to_error recovers.
+//! with the full JSON path serde_path_to_error recovers, in words (crate::expected).
 
 use serde::de::DeserializeOwned;
 use serde_json::{Map, Value};
+use serde_path_to_error::Segment;
 
 use crate::diagnostics::Problem;
-use crate::keys::suggest;
-use crate::spans::{child_index, is_within};
-use crate::spec::{FaultsSpec, Mission, ObstacleSpec, PointSpec, RadioSpec, RobotSpec, RobotsSpec};
+use crate::expected;
+use crate::spans::{child_index, child_key, is_within};
+use crate::spec::{
+    CircleSpec, FaultsSpec, Mission, ObstacleSpec, PointSpec, RadioSpec, RobotSpec, RobotsSpec,
+};
 
 type Checker = fn(&Value, &str) -> Vec<Problem>;
 
@@ -69,61 +72,67 @@ fn each<T: DeserializeOwned>(value: &Value, path: &str) -> Vec<Problem> {
 }
 
 fn one<T: DeserializeOwned>(value: &Value, path: &str) -> Vec<Problem> {
-    match serde_path_to_error::deserialize::<_, T>(value) {
-        Ok(_) => Vec::new(),
-        Err(error) => {
-            let mut full = path.to_owned();
-            for segment in error.path().iter() {
-                match segment {
-                    serde_path_to_error::Segment::Seq { index } => {
-                        full.push_str(&format!("[{index}]"));
-                    }
-                    serde_path_to_error::Segment::Map { key } => {
-                        full.push('.');
-                        full.push_str(key);
-                    }
-                    serde_path_to_error::Segment::Enum { variant } => {
-                        full.push('.');
-                        full.push_str(variant);
-                    }
-                    serde_path_to_error::Segment::Unknown => {}
-                }
-            }
+    let Err(error) = serde_path_to_error::deserialize::<_, T>(value) else {
+        return Vec::new();
+    };
+    // The deepest value the error's path reaches in the file: a choice written as a bare
+    // string (`"circle"`) has no value under its name.
+    let (mut full, mut given) = (path.to_owned(), Some(value));
+    let mut choice = None;
+    for segment in error.path().iter() {
+        if matches!(segment, Segment::Enum { .. }) {
+            choice = Some((full.clone(), given));
+        }
+        let (next, child) = match segment {
+            Segment::Seq { index } => (
+                child_index(&full, *index),
+                given.and_then(|v| v.get(*index)),
+            ),
+            Segment::Map { key } | Segment::Enum { variant: key } => (
+                child_key(&full, key),
+                given.and_then(|v| v.get(key.as_str())),
+            ),
+            Segment::Unknown => continue,
+        };
+        if child.is_none() && matches!(segment, Segment::Enum { .. }) {
+            break;
+        }
+        (full, given) = (next, child);
+    }
+    let message = error.inner().to_string();
+    // A name-only choice (`"mission": {"explore": 1}`) is wrong as a whole, not inside.
+    if message.ends_with("expected unit")
+        && let Some((choice_path, choice_value)) = choice
+    {
+        (full, given) = (choice_path, choice_value);
+    }
+    if message.starts_with("data did not match any variant of untagged enum")
+        && let Some(given) = given
+    {
+        return untagged(given, &full);
+    }
+    let schema = crate::schema::json_schema();
+    vec![Problem::new(
+        &full,
+        expected::type_message(&full, given, &message, &schema),
+    )]
+}
+
+/// A value that may take one of several forms told apart by their JSON kind (a start
+/// area: a list of points or a circle): checked as the form its kind says, so the
+/// message names the inner value that is wrong.
+fn untagged(given: &Value, path: &str) -> Vec<Problem> {
+    match (expected::pattern(path).as_str(), given) {
+        ("robots.start_area", Value::Array(_)) => each::<PointSpec>(given, path),
+        ("robots.start_area", Value::Object(_)) => one::<CircleSpec>(given, path),
+        _ => {
+            let schema = crate::schema::json_schema();
             vec![Problem::new(
-                full,
-                plain_message(&error.inner().to_string()),
+                path,
+                expected::type_message(path, Some(given), "", &schema),
             )]
         }
     }
-}
-
-/// Rewrites serde's type names into words a world-file author knows.
-fn plain_message(message: &str) -> String {
-    let mut text = message
-        .replace("expected f64", "expected a number")
-        .replace(
-            "expected u64",
-            "expected a whole number from 0 to 18446744073709551615",
-        )
-        .replace(
-            "expected u32",
-            "expected a whole number from 0 to 4294967295",
-        )
-        .replace("expected a sequence", "expected a list `[...]`")
-        .replace("expected a string", "expected a string `\"...\"`");
-    if let Some(hint) = variant_hint(message) {
-        text.push_str(&hint);
-    }
-    text
-}
-
-/// "did you mean" for an unknown string choice such as `"mission": "explor"`.
-fn variant_hint(message: &str) -> Option<String> {
-    let rest = message.strip_prefix("unknown variant `")?;
-    let (given, rest) = rest.split_once('`')?;
-    let (_, list) = rest.split_once("expected one of ")?;
-    let allowed: Vec<&str> = list.split(", ").map(|s| s.trim_matches('`')).collect();
-    suggest(given, &allowed).map(|best| format!("; did you mean `{best}`?"))
 }
 
 #[cfg(test)]
@@ -170,12 +179,12 @@ mod tests {
             "{found:#?}"
         );
         assert!(
-            found[0].message.contains("did you mean `explore`?"),
+            found[0].message.contains("did you mean \"explore\"?"),
             "{}",
             found[0].message
         );
         assert!(
-            found[2].message.contains("expected a number"),
+            found[2].message.contains("must be a number"),
             "{}",
             found[2].message
         );

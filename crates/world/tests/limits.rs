@@ -175,11 +175,11 @@ fn null_for_a_required_key_is_refused_at_its_position() {
     let text = "{\"name\": null,\n \"region\": [[0, 0], [20, 0], [20, 20], [0, 20]],\n \"robots\": {\"count\": 1},\n \"faults\": {\"crashes\": [{\"robot\": 0, \"at_s\": null}]}}";
     let message = refused_within(text, Duration::from_secs(2));
     assert!(
-        message.contains("w.json:1:10: name: invalid type: null"),
+        message.contains("w.json:1:10: name: must be a string \"...\" (got null)"),
         "{message}"
     );
     assert!(
-        message.contains("faults.crashes[0].at_s: invalid type: null"),
+        message.contains("faults.crashes[0].at_s: must be a number (got null)"),
         "{message}"
     );
 }
