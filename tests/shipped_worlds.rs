@@ -137,3 +137,27 @@ fn open_400_is_a_20_m_square() {
     assert!((world.free_area_m2() - 400.0).abs() < 1e-6);
     assert!(world.obstacles.is_empty());
 }
+
+#[test]
+fn lab_rooms_is_three_rooms_off_an_l_corridor_written_with_walls() {
+    let world = load("lab-rooms");
+    let area = world.free_area_m2();
+    assert!((150.0..=300.0).contains(&area), "free area {area} m²");
+    // Three wall entries: the corridor's L with two doors (4 rectangles), the wall between
+    // rooms A and B (1), room C's closed outline with one door (5).
+    assert_eq!(world.obstacles.len(), 10);
+    // The team starts in the corridor's south leg (its start area).
+    assert_eq!(world.robot_count(), 3);
+    for pose in &world.robot_poses {
+        assert!(
+            pose.y_m < 1.6 && pose.x_m < 8.0,
+            "{pose:?} outside the start area"
+        );
+    }
+    // Every room is reachable through its door.
+    let reach = trisearch_world::reach::Reach::new(&world, world.robot.radius_m);
+    for (room, centre) in [("A", (5.5, 11.0)), ("B", (5.5, 5.0)), ("C", (12.5, 8.0))] {
+        let p = trisearch_world::Point::new(centre.0, centre.1);
+        assert!(reach.reaches(p), "room {room} is out of reach");
+    }
+}
