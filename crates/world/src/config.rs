@@ -10,8 +10,10 @@ fn spec(p: &Point) -> PointSpec {
 
 impl World {
     /// The world as run. Running it again gives the same run: the robots are given as the
-    /// file gave them (a count placed from the same seed, or the same poses), and every
-    /// optional key holds the value this world resolved it to.
+    /// file gave them (a count placed from the same seed, in the same start area, or the
+    /// same poses), and every optional key holds the value this world resolved it to. A
+    /// wall is written as the rectangles it became (`polygon` obstacles): the model holds
+    /// only those, and validation counts them in its limits, so the file validates too.
     pub fn to_file(&self) -> WorldFile {
         WorldFile {
             name: self.name.clone(),

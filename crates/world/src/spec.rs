@@ -26,7 +26,8 @@ pub struct WorldFile {
     /// each other, but may not lie wholly outside the region. Default: none.
     #[serde(default)]
     pub obstacles: Vec<ObstacleSpec>,
-    /// The team: a count placed at random free poses drawn from `seed`, or explicit poses.
+    /// The team: a count placed at random free poses drawn from `seed` (anywhere, or in a
+    /// start area), or explicit poses.
     pub robots: RobotsSpec,
     /// Target points `[x, y]` in metres, in free space. Required non-empty for mission
     /// `targets`. Default: none.

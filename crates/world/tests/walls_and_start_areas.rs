@@ -155,3 +155,28 @@ fn bad_doors_and_start_areas_say_what_is_wrong_and_by_how_much() {
         "{message}"
     );
 }
+
+#[test]
+fn a_wall_counts_as_its_rectangles_in_the_obstacle_limit() {
+    // A zigzag of 1001 stretches: one wall entry, 1001 rectangles, past the 1000 obstacles
+    // a world written back as polygons could hold.
+    let path: Vec<String> = (0..=1001)
+        .map(|i| {
+            format!(
+                "[{}, {}]",
+                1.0 + 0.01 * f64::from(i),
+                if i % 2 == 0 { 1 } else { 2 }
+            )
+        })
+        .collect();
+    let text = format!(
+        r#"{{"name": "zigzag", "region": [[0, 0], [20, 0], [20, 20], [0, 20]],
+        "obstacles": [{{"walls": {{"path": [{}]}}}}], "robots": {{"count": 1}}}}"#,
+        path.join(", ")
+    );
+    let message = refused(&text);
+    assert!(
+        message.contains("obstacles: 1001 obstacles (a wall counts once for each stretch and once more for each door); at most 1000 are allowed"),
+        "{message}"
+    );
+}
