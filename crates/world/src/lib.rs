@@ -10,6 +10,7 @@
 mod area;
 mod config;
 pub mod diagnostics;
+mod expected;
 mod free_space;
 pub mod geometry;
 mod keys;
@@ -28,6 +29,7 @@ pub mod spec;
 mod test_shapes;
 mod typecheck;
 mod validate;
+pub mod walls;
 
 pub use diagnostics::{Diagnostic, Diagnostics};
 pub use load::{SourceMap, load, load_with, parse_bytes, parse_str, parse_text, read_file};
