@@ -52,7 +52,7 @@ pub fn world_file(imported: &Imported, settings: &Settings, default_name: &str) 
             .iter()
             .map(|ring| ObstacleSpec::Polygon(points(ring)))
             .collect(),
-        robots: RobotsSpec::Count(settings.robots.unwrap_or(DEFAULT_ROBOTS)),
+        robots: RobotsSpec::random(settings.robots.unwrap_or(DEFAULT_ROBOTS)),
         targets: Vec::new(),
         mission: settings.mission.unwrap_or_default(),
         grid_side_m: settings.grid_side_m,
