@@ -236,11 +236,7 @@ const ROWS: [(&str, RowFormatter); 13] = [
         count(g, |r| r.outcome == RunOutcome::Complete)
     }),
     ("area coverage (min)", |g| {
-        percent(
-            g.iter()
-                .map(|r| r.area_coverage)
-                .fold(f64::INFINITY, f64::min),
-        )
+        lowest_percent(g.iter().map(|r| r.area_coverage))
     }),
     ("area coverage (mean)", |g| {
         let area: Vec<f64> = g.iter().map(|r| r.area_coverage).collect();
@@ -250,11 +246,7 @@ const ROWS: [(&str, RowFormatter); 13] = [
         count(g, |r| r.area_coverage >= 0.999)
     }),
     ("vertex coverage (min)", |g| {
-        percent(
-            g.iter()
-                .filter_map(|r| r.vertex_coverage)
-                .fold(f64::INFINITY, f64::min),
-        )
+        lowest_percent(g.iter().filter_map(|r| r.vertex_coverage))
     }),
     ("runs at 100 %", |g| {
         count(g, |r| r.vertex_coverage == Some(1.0))
@@ -286,6 +278,11 @@ fn finished_times(group: &[&SweepRun]) -> Vec<f64> {
 fn count(group: &[&SweepRun], test: impl Fn(&SweepRun) -> bool) -> String {
     let passing = group.iter().filter(|r| test(r)).count();
     format!("{passing}/{}", group.len())
+}
+
+/// The lowest of the fractions, as a percentage ("—" when there are none).
+fn lowest_percent(values: impl Iterator<Item = f64>) -> String {
+    percent(values.fold(f64::INFINITY, f64::min))
 }
 
 fn percent(x: f64) -> String {
