@@ -2,7 +2,8 @@
 //! for the search to reach the acceptance coverage passes its checks; a permanent partition
 //! is reported as incomplete-by-design with its cause, not as a failed check; a controller
 //! that drops every packet it receives fails the map-convergence check, and the replay
-//! command it prints repeats the failing run exactly.
+//! command it prints repeats the failing run exactly; the stage-1 consensus of a team is
+//! checked from its telemetry and holds.
 
 use std::process::Output;
 
@@ -70,6 +71,72 @@ fn quick_campaign_passes_its_checks_and_writes_its_files() {
         1 + 5,
         "a header and one row per scenario run:\n{csv}"
     );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The stage-1 columns of stress.csv, per scenario: θ outside the initial range (°) and
+/// the disagreement's growth (°, m).
+fn consensus_columns(csv: &str) -> Vec<(String, [f64; 3])> {
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
+    let column = |name: &str| {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .unwrap_or_else(|| panic!("no column {name} in stress.csv:\n{csv}"))
+    };
+    let at = [
+        column("stage_1_angle_outside_max_deg"),
+        column("stage_1_angle_growth_max_deg"),
+        column("stage_1_origin_growth_max_m"),
+    ];
+    lines
+        .map(|line| {
+            let cells: Vec<&str> = line.split(',').collect();
+            let value = |i: usize| {
+                cells[i]
+                    .parse::<f64>()
+                    .unwrap_or_else(|_| panic!("no number in column {i} of `{line}`"))
+            };
+            (cells[0].to_owned(), at.map(value))
+        })
+        .collect()
+}
+
+#[test]
+fn the_stage_1_consensus_is_checked_from_the_telemetry_and_holds_in_a_team() {
+    let dir = std::env::temp_dir().join(format!("trisearch-consensus-{}", std::process::id()));
+    let out = dir.to_string_lossy().into_owned();
+    let output = stress(&[
+        "--robots",
+        "3",
+        "--only",
+        "no-loss,loss-50,blackout-stage-1",
+        "--seeds",
+        "1..3",
+        "--out",
+        &out,
+    ]);
+    let (stdout, stderr) = text(&output);
+    // 3 σ of one frame measurement (docs/reliability.md): bearing σ 1°, range σ 2 cm, at
+    // the room's 20 m radio range.
+    assert!(
+        stdout.contains("stage-1 tolerances 4.24° and 1.11 m"),
+        "the report states the tolerances it checks with:\n{stdout}\n{stderr}"
+    );
+    assert!(
+        !stdout.contains("FAILED stage-1"),
+        "seeds 1-3: the consensus left its range or diverged:\n{stdout}"
+    );
+    let csv = std::fs::read_to_string(dir.join("stress.csv")).unwrap_or_default();
+    let rows = consensus_columns(&csv);
+    assert_eq!(rows.len(), 3, "{csv}");
+    for (scenario, [outside_deg, growth_deg, growth_m]) in rows {
+        assert!(
+            outside_deg <= 4.24 && growth_deg <= 4.24 && growth_m <= 1.11,
+            "{scenario}, seeds 1-3: {outside_deg}° outside, growth {growth_deg}° / {growth_m} m"
+        );
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 

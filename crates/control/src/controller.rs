@@ -116,6 +116,11 @@ pub struct Telemetry {
     /// digests), so that the experimenter can tell when the team's maps agree (the stress
     /// campaign's map convergence); 0 for controllers without a map.
     pub map_digest: u64,
+    /// During stage 1, the robot's current consensus value: θ and q of rule (1) as a grid in
+    /// its own odometry frame, so that the experimenter can check the consensus (the stress
+    /// campaign: values stay within the initial ones' range, disagreement never grows).
+    /// None outside stage 1 and for controllers without a consensus.
+    pub consensus: Option<Grid>,
 }
 
 /// Something a controller did that the experimenter's log (`events.jsonl`) should show.

@@ -38,6 +38,15 @@ pub struct ReportedEvent {
     pub kind: ReportedKind,
 }
 
+/// A robot's stage-1 consensus value (`Telemetry::consensus`) in world coordinates, from
+/// tick `tick` on (recorded when it changes).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConsensusSample {
+    pub tick: u64,
+    pub robot: RobotId,
+    pub grid: Grid,
+}
+
 /// The radio counters of every robot (cumulative since the start) at `time_s`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RadioSample {
@@ -57,6 +66,8 @@ pub struct Timeline {
     /// The digest of each robot's map per tick, tick-major (`Telemetry::map_digest`).
     map_digests: Vec<u64>,
     last_grid: Vec<Option<Grid>>,
+    consensus: Vec<ConsensusSample>,
+    last_consensus: Vec<Option<Grid>>,
     events: Vec<ReportedEvent>,
     radio: Vec<RadioSample>,
 }
@@ -71,6 +82,8 @@ impl Timeline {
             stages: Vec::new(),
             map_digests: Vec::new(),
             last_grid: vec![None; robots],
+            consensus: Vec::new(),
+            last_consensus: vec![None; robots],
             events: Vec::new(),
             radio: Vec::new(),
         }
@@ -144,9 +157,21 @@ impl Timeline {
             self.last_grid[id] = Some(grid);
             self.push(tick, robot, ReportedKind::GridAdopted { grid });
         }
+        self.record_consensus(tick, robot, &start, telemetry.consensus);
         for event in events {
             let grid = world_grid;
             self.push(tick, robot, ReportedKind::Controller { event, grid });
+        }
+    }
+
+    fn record_consensus(&mut self, tick: u64, robot: RobotId, start: &Frame2, own: Option<Grid>) {
+        let Some(grid) = own.map(|g| grid_in_world(&g, &pose_of(start))) else {
+            return;
+        };
+        let id = robot as usize;
+        if self.last_consensus[id] != Some(grid) {
+            self.last_consensus[id] = Some(grid);
+            self.consensus.push(ConsensusSample { tick, robot, grid });
         }
     }
 
@@ -176,6 +201,12 @@ impl Timeline {
         self.map_digests
             .get(tick * self.robot_count() + robot)
             .copied()
+    }
+
+    /// The robots' stage-1 consensus values (world coordinates) each time they changed,
+    /// ordered by (tick, robot).
+    pub fn consensus(&self) -> &[ConsensusSample] {
+        &self.consensus
     }
 
     /// Reported events ordered by (tick, robot, order emitted).
@@ -255,6 +286,33 @@ mod tests {
         // One metre ahead of a robot facing +y is one metre up.
         assert!((x - 2.0).abs() < 1e-5 && (y - 4.0).abs() < 1e-5, "{x} {y}");
         assert!((heading - std::f32::consts::FRAC_PI_2).abs() < 1e-5);
+    }
+
+    #[test]
+    fn stage_1_values_are_kept_in_world_coordinates_each_time_they_change() {
+        let mut timeline = Timeline::new(&world());
+        let own = Grid::new(Point::new(1.0, 0.0), 0.0, 2.0);
+        let agreeing = Telemetry {
+            consensus: Some(own),
+            ..Telemetry::default()
+        };
+        for tick in 0..3 {
+            timeline.begin_tick(tick);
+            timeline.record_step(tick, 0, OdometryPose::default(), &agreeing, Vec::new());
+        }
+        let samples = timeline.consensus();
+        assert_eq!(
+            samples.len(),
+            1,
+            "an unchanged value is kept once: {samples:?}"
+        );
+        // The start pose faces +y from (2, 3): one metre ahead is (2, 4), θ turns by 90°.
+        let grid = samples[0].grid;
+        assert!(
+            (grid.origin - Point::new(2.0, 4.0)).norm() < 1e-9,
+            "{grid:?}"
+        );
+        assert!((grid.angle_rad - std::f64::consts::FRAC_PI_2).abs() < 1e-9);
     }
 
     #[test]

@@ -98,6 +98,11 @@ pub fn check_run(scenario: &Scenario, robots: u32, run: &RunFigures) -> Vec<Chec
         ),
         _ => {}
     }
+    if let Some(consensus) = &run.consensus {
+        for (check, message) in consensus.failures(&run.consensus_tolerance) {
+            fail(check, message);
+        }
+    }
     failures
 }
 

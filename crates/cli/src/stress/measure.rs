@@ -8,6 +8,7 @@ use trisearch_sim::timeline::Timeline;
 use trisearch_world::{Overrides, World};
 
 use crate::algorithms::Registry;
+use crate::stress::consensus::{ConsensusFigures, ConsensusTolerance, consensus_figures};
 use crate::stress::scenarios::{Scenario, Timing};
 
 /// One run of the plan.
@@ -41,6 +42,10 @@ pub struct RunFigures {
     /// (each map then equals the union of the live team's); `Some(None)`: never; None: the
     /// scenario has no heal.
     pub convergence_s: Option<Option<f64>>,
+    /// Stage 1 as the robots' telemetry shows it (None: the algorithm has no consensus),
+    /// and the tolerances its checks allow in this world.
+    pub consensus: Option<ConsensusFigures>,
+    pub consensus_tolerance: ConsensusTolerance,
     /// The recorded trajectories' digest (equal digests: the same run).
     pub trajectory_digest: u64,
 }
@@ -133,6 +138,11 @@ fn figures(
         panics,
         crashed: world.faults.crashes.len(),
         convergence_s,
+        consensus: report.timeline.as_ref().and_then(|timeline| {
+            let samples = timeline.consensus();
+            (!samples.is_empty()).then(|| consensus_figures(samples, report.robots))
+        }),
+        consensus_tolerance: ConsensusTolerance::of(world),
         trajectory_digest: report.recorder.digest(),
     }
 }

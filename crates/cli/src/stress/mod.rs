@@ -5,6 +5,7 @@
 //! seed and prints the command that replays it; any failure makes the exit code 1.
 
 mod checks;
+mod consensus;
 mod measure;
 mod scenarios;
 mod table;
@@ -214,8 +215,17 @@ fn shell_word(text: &str) -> String {
 fn report(args: &StressArgs, rows: &[Row], failures: &[CheckFailure]) -> Result<(), Failure> {
     let replay = replay_prefix(args);
     let mut text = table::markdown(rows);
+    let tolerance = rows.iter().flat_map(|r| &r.runs).next();
+    let consensus = tolerance.map_or(String::new(), |run| {
+        let t = run.consensus_tolerance;
+        format!(
+            "; stage-1 tolerances {:.2}° and {:.2} m",
+            t.angle_rad.to_degrees(),
+            t.origin_m
+        )
+    });
     text.push_str(&format!(
-        "\nchecks: {} failed (map convergence bound {} s)\n",
+        "\nchecks: {} failed (map convergence bound {} s{consensus})\n",
         failures.len(),
         checks::CONVERGENCE_BOUND_S
     ));

@@ -59,6 +59,11 @@ struct RowFigures {
     drops: [u64; 7],
     /// The longest convergence after the heal; `Some(None)` when a run never converged.
     convergence_max_s: Option<Option<f64>>,
+    /// Stage 1: the farthest a θ went outside the initial range (degrees), and the most
+    /// the disagreement rose above its lowest (degrees, metres); None without a consensus.
+    angle_outside_max_deg: Option<f64>,
+    angle_growth_max_deg: Option<f64>,
+    origin_growth_max_m: Option<f64>,
 }
 
 const DROP_CAUSES: [&str; 7] = [
@@ -95,7 +100,20 @@ fn row_figures(runs: &[&RunFigures]) -> RowFigures {
             .iter()
             .try_fold(0.0f64, |worst, c| c.map(|t| worst.max(t)))
     });
+    let consensus = || runs.iter().filter_map(|r| r.consensus);
+    let highest = |values: Vec<f64>| values.into_iter().reduce(f64::max);
     RowFigures {
+        angle_outside_max_deg: highest(
+            consensus()
+                .map(|c| c.angle_outside_rad.to_degrees())
+                .collect(),
+        ),
+        angle_growth_max_deg: highest(
+            consensus()
+                .map(|c| c.angle_growth_rad.to_degrees())
+                .collect(),
+        ),
+        origin_growth_max_m: highest(consensus().map(|c| c.origin_growth_m).collect()),
         ended: runs.iter().filter(|r| r.ended_by_itself()).count(),
         complete: runs.iter().filter(|r| r.complete()).count(),
         time_median_s: median(times.clone()),
@@ -115,7 +133,7 @@ fn row_figures(runs: &[&RunFigures]) -> RowFigures {
     }
 }
 
-const MD_HEADER: [&str; 14] = [
+const MD_HEADER: [&str; 16] = [
     "scenario",
     "runs",
     "ended by itself",
@@ -130,6 +148,8 @@ const MD_HEADER: [&str; 14] = [
     "packets sent (mean)",
     "bytes sent (mean)",
     "map convergence after the heal (max, s)",
+    "stage-1 θ outside the initial range (max, °)",
+    "stage-1 disagreement growth (max, ° / m)",
 ];
 
 fn fixed(value: Option<f64>, decimals: usize) -> String {
@@ -173,6 +193,11 @@ pub fn markdown(rows: &[Row]) -> String {
             fixed(f.packets_mean, 0),
             fixed(f.bytes_mean, 0),
             convergence,
+            fixed(f.angle_outside_max_deg, 2),
+            match (f.angle_growth_max_deg, f.origin_growth_max_m) {
+                (Some(angle), Some(origin)) => format!("{angle:.2} / {origin:.2}"),
+                _ => "—".to_owned(),
+            },
         ];
         out.push_str(&format!("| {} |\n", cells.join(" | ")));
     }
@@ -206,7 +231,8 @@ pub fn csv(rows: &[Row]) -> String {
     let mut out = format!(
         "scenario,runs,ended_by_itself,complete,completion_expected,mission_time_median_s,mission_time_p90_s,\
 stage_1_time_median_s,grids_after_stage_1_mean,grids_final_mean,area_coverage_min,vertex_coverage_min,\
-sent_packets_mean,sent_bytes_mean,{},map_convergence_max_s,maps_never_converged\n",
+sent_packets_mean,sent_bytes_mean,{},map_convergence_max_s,maps_never_converged,\
+stage_1_angle_outside_max_deg,stage_1_angle_growth_max_deg,stage_1_origin_growth_max_m\n",
         drops.join(",")
     );
     for row in rows {
@@ -229,6 +255,9 @@ sent_packets_mean,sent_bytes_mean,{},map_convergence_max_s,maps_never_converged\
             f.drops.map(|d| d.to_string()).join(","),
             number(f.convergence_max_s.flatten()),
             (f.convergence_max_s == Some(None)).to_string(),
+            number(f.angle_outside_max_deg),
+            number(f.angle_growth_max_deg),
+            number(f.origin_growth_max_m),
         ];
         out.push_str(&format!("{}\n", cells.join(",")));
     }

@@ -278,6 +278,7 @@ impl Controller for Search {
             targets_known: u32::try_from(core.targets.len()).unwrap_or(u32::MAX),
             belief: Some(core.believed),
             map_digest: core.map.digest(),
+            consensus: (core.phase == Phase::Consensus).then_some(core.grid),
         }
     }
 

@@ -74,6 +74,9 @@ enum Request {
     Stop,
 }
 
+// One slot per robot, reused every tick: boxing the large variant would only add an
+// allocation per robot and tick.
+#[allow(clippy::large_enum_variant)]
 enum Response {
     /// The reply, the controller's telemetry and events, and the time spent in the
     /// controller.
