@@ -226,3 +226,35 @@ fn the_slurm_script_passes_the_swept_values_on() {
         "{script}"
     );
 }
+
+#[test]
+fn grid_rows_of_the_sweep_table_are_blank_for_an_algorithm_without_a_grid() {
+    let stdout = succeeded(&[
+        "sweep",
+        "tests/stress-room.json",
+        "--algorithm",
+        "levy,trisearch",
+        "--robots",
+        "1",
+        "--seeds",
+        "1",
+        "--time-limit",
+        "20",
+        "--quiet",
+    ]);
+    let text = String::from_utf8_lossy(&stdout);
+    let (levy, trisearch) = text
+        .split_once("**trisearch**")
+        .unwrap_or_else(|| panic!("no trisearch table:\n{text}"));
+    for row in ["| runs at 100 % |", "| one grid at the end of stage 1 |"] {
+        let cell = |table: &str| {
+            table
+                .lines()
+                .find(|l| l.starts_with(row))
+                .unwrap_or_else(|| panic!("no row `{row}`:\n{table}"))
+                .to_owned()
+        };
+        assert_eq!(cell(levy), format!("{row} — |"), "levy builds no grid");
+        assert!(cell(trisearch).contains("/1 |"), "{}", cell(trisearch));
+    }
+}

@@ -526,3 +526,29 @@ fn a_run_cut_short_in_stage_1_says_so() {
     let line = stage_line("wander");
     assert!(line.contains("builds no grid"), "wander: `{line}`");
 }
+
+#[test]
+fn the_summary_title_names_the_dropped_pieces_and_every_tunable() {
+    let world = e2e_support::shipped_worlds_dir().join("open-400.json");
+    let path = world.to_string_lossy().to_string();
+    let title = |extra: &[&str]| {
+        let mut args = vec!["run", &path, "--time-limit", "1", "--robots", "1"];
+        args.extend_from_slice(extra);
+        let output = run_trisearch(&args);
+        String::from_utf8_lossy(&output.stdout)
+            .lines()
+            .next()
+            .unwrap_or_default()
+            .to_string()
+    };
+    let levy = title(&["--algorithm", "levy", "--param", "alpha=1.2"]);
+    assert!(
+        levy.contains("(levy with alpha=1.2,min_step_m=1, seed 1)"),
+        "{levy}"
+    );
+    let dropped = title(&["--without", "intents,peeling"]);
+    assert!(
+        dropped.contains("(trisearch without intents+peeling, seed 1)"),
+        "{dropped}"
+    );
+}

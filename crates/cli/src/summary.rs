@@ -270,13 +270,27 @@ impl Summary {
             mission_name(self.mission),
             self.robots,
             if self.robots == 1 { "" } else { "s" },
-            if self.without.is_empty() {
-                self.algorithm.to_owned()
-            } else {
-                format!("{} without {}", self.algorithm, self.without.join("+"))
-            },
+            self.algorithm_label(),
             self.seed
         )
+    }
+
+    /// The algorithm with its dropped pieces and every tunable it ran with:
+    /// `trisearch without intents+peeling`, `levy with alpha=1.5,step_m=…`.
+    fn algorithm_label(&self) -> String {
+        let mut label = self.algorithm.to_owned();
+        if !self.without.is_empty() {
+            label.push_str(&format!(" without {}", self.without.join("+")));
+        }
+        if !self.params.is_empty() {
+            let values: Vec<String> = self
+                .params
+                .iter()
+                .map(|(k, v)| format!("{k}={v}"))
+                .collect();
+            label.push_str(&format!(" with {}", values.join(",")));
+        }
+        label
     }
 
     fn outcome_line(&self) -> String {

@@ -73,9 +73,11 @@ const ROWS: [(&str, RowFormatter); 20] = [
     ("vertex coverage (min)", |g| {
         lowest_percent(g.iter().filter_map(|r| r.figures.vertex_coverage))
     }),
-    ("runs at 100 %", |g| count(g, SweepRun::all_vertices)),
+    ("runs at 100 %", |g| {
+        count_with_grid(g, |r| r.figures.vertex_coverage, SweepRun::all_vertices)
+    }),
     ("one grid at the end of stage 1", |g| {
-        count(g, |r| r.figures.grids == Some(1))
+        count_with_grid(g, |r| r.figures.grids, |r| r.figures.grids == Some(1))
     }),
     ("stage 1 (s, mean)", |g| {
         let t: Vec<f64> = g
@@ -152,6 +154,19 @@ pub fn finished_times(group: &[&SweepRun]) -> Vec<f64> {
 fn count(group: &[&SweepRun], test: impl Fn(&SweepRun) -> bool) -> String {
     let passing = group.iter().filter(|r| test(r)).count();
     format!("{passing}/{}", group.len())
+}
+
+/// [`count`] for a grid figure: "—" when no run has the figure (an algorithm without a
+/// grid), rather than a count of none passing.
+fn count_with_grid<T>(
+    group: &[&SweepRun],
+    figure: impl Fn(&SweepRun) -> Option<T>,
+    test: impl Fn(&SweepRun) -> bool,
+) -> String {
+    if group.iter().all(|r| figure(r).is_none()) {
+        return "—".to_owned();
+    }
+    count(group, test)
 }
 
 /// The lowest of the fractions, as a percentage ("—" when there are none).
