@@ -7,12 +7,17 @@
 //! representative nearest v (within ±30°), and v must lie between the smallest and the
 //! largest of them. q has no such check: it is a point of a lattice whose orientation
 //! itself moves during the consensus, so "the hull of the initial q" has no single
-//! meaning; its disagreement is checked instead. Disagreement: the largest lattice angle
-//! difference, and the largest origin gap (`Grid::origin_gap`), over every pair of robots,
-//! each at its latest value (a robot that ended stage 1 keeps its last one). It must never
-//! rise above the lowest it has been by more than the tolerance.
+//! meaning; its disagreement is checked instead. Disagreement: for θ the shortest arc of
+//! the 60° circle holding every robot's θ, for q the largest origin gap
+//! (`Grid::origin_gap`) over every pair of robots, each at its latest value (a robot that
+//! ended stage 1 keeps its last one). It must never rise above the lowest it has been by
+//! more than the tolerance. It is checked only while the θ arc is shorter than half the
+//! period (30°): with the values spread wider, "the representative nearest" is ambiguous
+//! for some pair, each robot averages in the chart of its own leader's reference, and no
+//! measure of spread on the circle need shrink (nor do origin gaps of lattices that far
+//! apart in angle mean anything).
 
-use trisearch_lattice::{Grid, lattice_angle_difference};
+use trisearch_lattice::Grid;
 use trisearch_sim::timeline::ConsensusSample;
 use trisearch_world::World;
 
@@ -116,6 +121,9 @@ pub fn consensus_figures(samples: &[ConsensusSample], robots: usize) -> Consensu
             continue;
         }
         let (angle_rad, origin_m) = disagreement(&current);
+        if angle_rad >= 0.5 * SYMMETRY_RAD {
+            continue;
+        }
         lowest = (lowest.0.min(angle_rad), lowest.1.min(origin_m));
         figures.angle_growth_rad = figures.angle_growth_rad.max(angle_rad - lowest.0);
         figures.origin_growth_m = figures.origin_growth_m.max(origin_m - lowest.1);
@@ -139,19 +147,34 @@ fn outside_range_rad(value: f64, initial: &[f64]) -> f64 {
     (low - value).max(value - high).max(0.0)
 }
 
-/// The largest lattice angle difference and origin gap over every ordered pair.
+/// The θ disagreement (the shortest arc of the 60° circle holding every θ) and the q
+/// disagreement (the largest origin gap over every ordered pair).
 fn disagreement(current: &[Option<Grid>]) -> (f64, f64) {
     let grids: Vec<&Grid> = current.iter().flatten().collect();
-    let mut worst = (0.0_f64, 0.0_f64);
+    let mut origin_m = 0.0_f64;
     for a in &grids {
         for b in &grids {
-            worst.0 = worst
-                .0
-                .max(lattice_angle_difference(a.angle_rad, b.angle_rad));
-            worst.1 = worst.1.max(a.origin_gap(b).norm());
+            origin_m = origin_m.max(a.origin_gap(b).norm());
         }
     }
-    worst
+    let angles: Vec<f64> = grids.iter().map(|g| g.angle_rad).collect();
+    (circular_range_rad(&angles), origin_m)
+}
+
+/// The length of the shortest arc of the 60° circle that holds every angle: the period
+/// minus the widest gap between neighbouring angles around the circle.
+fn circular_range_rad(angles: &[f64]) -> f64 {
+    let mut on_circle: Vec<f64> = angles.iter().map(|a| a.rem_euclid(SYMMETRY_RAD)).collect();
+    on_circle.sort_by(f64::total_cmp);
+    let (Some(first), Some(last)) = (on_circle.first(), on_circle.last()) else {
+        return 0.0;
+    };
+    let wrap_gap = SYMMETRY_RAD - last + first;
+    let widest = on_circle
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .fold(wrap_gap, f64::max);
+    SYMMETRY_RAD - widest
 }
 
 #[cfg(test)]
@@ -238,5 +261,33 @@ mod tests {
             figures.failures(&TOLERANCE)[0].0,
             "stage-1 disagreement never grows"
         );
+    }
+
+    #[test]
+    fn the_theta_spread_is_the_shortest_arc_round_the_lattice_symmetry() {
+        let arc = |degrees: &[f64]| {
+            let radians: Vec<f64> = degrees.iter().map(|d| d.to_radians()).collect();
+            circular_range_rad(&radians).to_degrees()
+        };
+        assert!((arc(&[10.0, 20.0]) - 10.0).abs() < 1e-9);
+        assert!((arc(&[58.0, 2.0, 61.0]) - 4.0).abs() < 1e-9, "wraps at 60°");
+        assert!((arc(&[0.0, 20.0, 40.0]) - 40.0).abs() < 1e-9);
+        assert_eq!(arc(&[]), 0.0);
+    }
+
+    #[test]
+    fn a_spread_beyond_half_the_period_is_not_judged() {
+        // 0°, 20° and 40° span 40°: nothing is checked until the arc is below 30°.
+        let samples = [
+            sample(0, 0, 0.0, 0.0),
+            sample(0, 1, 0.0, 20.0),
+            sample(0, 2, 0.0, 40.0),
+            sample(5, 0, 0.0, 10.0),
+            sample(9, 2, 0.0, 30.0),
+            sample(12, 1, 0.0, 12.0),
+        ];
+        let figures = consensus_figures(&samples, 3);
+        assert_eq!(figures.angle_growth_rad, 0.0, "{figures:?}");
+        assert!((figures.final_angle_rad.to_degrees() - 20.0).abs() < 1e-9);
     }
 }
