@@ -270,6 +270,176 @@ fn check_finite_positive(field: &'static str, value: f64) -> Result<f64, SimErro
     }
 }
 
+/// The sub-step length, once the tick length and the sub-step count are checked.
+fn check_substeps(config: &PhysicsConfig) -> Result<f64, SimError> {
+    let tick_s = config.tick_s;
+    if !(tick_s.is_finite() && tick_s > 0.0) {
+        return Err(SimError::BadParameter {
+            what: "tick length",
+            value: tick_s,
+        });
+    }
+    if config.substeps == 0 || tick_s / f64::from(config.substeps) > MAX_SUBSTEP_S + 1e-12 {
+        return Err(SimError::BadParameter {
+            what: "sub-step count (sub-steps must be at most 20 ms)",
+            value: f64::from(config.substeps),
+        });
+    }
+    Ok(tick_s / f64::from(config.substeps))
+}
+
+/// The robot body's figures, each checked finite and positive (with the drive's).
+struct RobotBodySpec {
+    radius_m: f64,
+    mass_kg: f64,
+    wheel_base_m: f64,
+}
+
+impl RobotBodySpec {
+    fn checked(world: &World) -> Result<RobotBodySpec, SimError> {
+        let spec = &world.robot;
+        let body = RobotBodySpec {
+            radius_m: check_finite_positive("radius_m", spec.radius_m)?,
+            mass_kg: check_finite_positive("mass_kg", spec.mass_kg)?,
+            wheel_base_m: check_finite_positive("wheel_base_m", spec.wheel_base_m)?,
+        };
+        check_finite_positive("max_speed_m_s", world.max_speed_m_s)?;
+        check_finite_positive("max_turn_rate_deg_s", spec.max_turn_rate_deg_s)?;
+        check_finite_positive("acceleration_m_s2", spec.acceleration_m_s2)?;
+        check_finite_positive("deceleration_m_s2", spec.deceleration_m_s2)?;
+        check_finite_positive("rot_acceleration_deg_s2", spec.rot_acceleration_deg_s2)?;
+        Ok(body)
+    }
+}
+
+/// Walls: the region boundary and every polygon obstacle as one closed polyline each,
+/// merged into a single collider, then the disc obstacles. Robots start in free space and
+/// move a few millimetres per sub-step, so they can never tunnel into a polygon's inside.
+fn insert_static_scene(
+    rapier: &mut RapierWorld,
+    frame: &LocalFrame,
+    world: &World,
+) -> Result<StaticScene, SimError> {
+    let mut vertices = Vec::new();
+    let mut indices = Vec::new();
+    push_loop(
+        frame,
+        &world.region,
+        || "region".to_string(),
+        &mut vertices,
+        &mut indices,
+    )?;
+    let mut discs = Vec::new();
+    for (i, obstacle) in world.obstacles.iter().enumerate() {
+        match obstacle {
+            Obstacle::Polygon(polygon) => push_loop(
+                frame,
+                polygon,
+                || format!("obstacle {i}"),
+                &mut vertices,
+                &mut indices,
+            )?,
+            Obstacle::Circle { center, radius_m } => {
+                discs.push(disc_collider(frame, i, *center, *radius_m)?);
+            }
+        }
+    }
+    let walls = Polyline::new(vertices, Some(indices));
+    rapier.colliders.insert(
+        ColliderBuilder::new(SharedShape::new(walls.clone()))
+            .friction(0.0)
+            .user_data(STATIC_USER_DATA),
+    );
+    for (pose, shape) in &discs {
+        rapier.colliders.insert(
+            ColliderBuilder::new(shape.clone())
+                .position(*pose)
+                .friction(0.0)
+                .user_data(STATIC_USER_DATA),
+        );
+    }
+    Ok(StaticScene {
+        walls,
+        discs: (!discs.is_empty()).then(|| Compound::new(discs)),
+    })
+}
+
+/// Disc obstacle `i` as a pose and a ball, once its centre and radius are checked.
+fn disc_collider(
+    frame: &LocalFrame,
+    i: usize,
+    center: Point,
+    radius_m: f64,
+) -> Result<(RapierPose, SharedShape), SimError> {
+    if !(center.x.is_finite() && center.y.is_finite()) {
+        return Err(SimError::NonFiniteGeometry {
+            what: format!("obstacle {i}"),
+        });
+    }
+    if !(radius_m.is_finite() && radius_m > 0.0) {
+        return Err(SimError::BadParameter {
+            what: "circle obstacle radius",
+            value: radius_m,
+        });
+    }
+    Ok((
+        RapierPose::from_translation(frame.point(center)),
+        SharedShape::new(Ball::new(radius_m as Real)),
+    ))
+}
+
+/// One rotation-locked disc body per robot at its start pose, in id order.
+fn insert_robots(
+    rapier: &mut RapierWorld,
+    frame: &LocalFrame,
+    world: &World,
+    spec: &RobotBodySpec,
+) -> Result<Vec<RobotBody>, SimError> {
+    let mut robots = Vec::with_capacity(world.robot_poses.len());
+    for (id, pose) in world.robot_poses.iter().enumerate() {
+        if !(pose.x_m.is_finite() && pose.y_m.is_finite() && pose.heading_rad.is_finite()) {
+            return Err(SimError::NonFiniteGeometry {
+                what: format!("start pose of robot {id}"),
+            });
+        }
+        let body = rapier.bodies.insert(
+            RigidBodyBuilder::dynamic()
+                .translation(frame.to_local(pose.x_m, pose.y_m))
+                .lock_rotations()
+                .ccd_enabled(false),
+        );
+        let collider = rapier.colliders.insert_with_parent(
+            ColliderBuilder::ball(spec.radius_m as Real)
+                .mass(spec.mass_kg as Real)
+                .friction(0.0)
+                .friction_combine_rule(CoefficientCombineRule::Min)
+                .restitution(0.0)
+                .active_events(ActiveEvents::COLLISION_EVENTS)
+                .user_data(id as u128 + 1),
+            body,
+            &mut rapier.bodies,
+        );
+        robots.push(RobotBody { body, collider });
+    }
+    Ok(robots)
+}
+
+/// Start poses as the f32 bodies hold them, so the first tick's motion is exact.
+fn start_poses(frame: &LocalFrame, world: &World) -> Vec<Pose> {
+    world
+        .robot_poses
+        .iter()
+        .map(|p| {
+            let (x_m, y_m) = frame.to_world(frame.to_local(p.x_m, p.y_m));
+            Pose {
+                x_m,
+                y_m,
+                heading_rad: wrap_angle(p.heading_rad),
+            }
+        })
+        .collect()
+}
+
 /// Appends a closed polygon's edges to the wall polyline's vertices and index pairs.
 fn push_loop(
     frame: &LocalFrame,
@@ -312,147 +482,29 @@ impl PhysicsWorld {
         if world.robot_poses.is_empty() {
             return Err(SimError::NoRobots);
         }
-        let tick_s = config.tick_s;
-        if !(tick_s.is_finite() && tick_s > 0.0) {
-            return Err(SimError::BadParameter {
-                what: "tick length",
-                value: tick_s,
-            });
-        }
-        if config.substeps == 0 || tick_s / f64::from(config.substeps) > MAX_SUBSTEP_S + 1e-12 {
-            return Err(SimError::BadParameter {
-                what: "sub-step count (sub-steps must be at most 20 ms)",
-                value: f64::from(config.substeps),
-            });
-        }
-        let spec = &world.robot;
-        let radius_m = check_finite_positive("radius_m", spec.radius_m)?;
-        let mass_kg = check_finite_positive("mass_kg", spec.mass_kg)?;
-        let wheel_base_m = check_finite_positive("wheel_base_m", spec.wheel_base_m)?;
-        check_finite_positive("max_speed_m_s", world.max_speed_m_s)?;
-        check_finite_positive("max_turn_rate_deg_s", spec.max_turn_rate_deg_s)?;
-        check_finite_positive("acceleration_m_s2", spec.acceleration_m_s2)?;
-        check_finite_positive("deceleration_m_s2", spec.deceleration_m_s2)?;
-        check_finite_positive("rot_acceleration_deg_s2", spec.rot_acceleration_deg_s2)?;
-        let limits = DriveLimits::new(spec, world.max_speed_m_s);
-
-        let substep_s = tick_s / f64::from(config.substeps);
+        let substep_s = check_substeps(&config)?;
+        let body = RobotBodySpec::checked(world)?;
+        let limits = DriveLimits::new(&world.robot, world.max_speed_m_s);
         let mut rapier = RapierWorld::new();
         rapier.gravity = Vector::ZERO;
         rapier.integration_parameters.dt = substep_s as Real;
         rapier.integration_parameters.num_solver_iterations = config.solver_iterations.max(1);
-
-        // Walls: the region boundary and every polygon obstacle as one closed polyline
-        // each, merged into a single collider. Robots start in free space and move a few
-        // millimetres per sub-step, so they can never tunnel into a polygon's inside.
         let frame = LocalFrame::of(&world.region);
-        let mut vertices = Vec::new();
-        let mut indices = Vec::new();
-        push_loop(
-            &frame,
-            &world.region,
-            || "region".to_string(),
-            &mut vertices,
-            &mut indices,
-        )?;
-        let mut discs = Vec::new();
-        for (i, obstacle) in world.obstacles.iter().enumerate() {
-            match obstacle {
-                Obstacle::Polygon(polygon) => push_loop(
-                    &frame,
-                    polygon,
-                    || format!("obstacle {i}"),
-                    &mut vertices,
-                    &mut indices,
-                )?,
-                Obstacle::Circle { center, radius_m } => {
-                    if !(center.x.is_finite() && center.y.is_finite()) {
-                        return Err(SimError::NonFiniteGeometry {
-                            what: format!("obstacle {i}"),
-                        });
-                    }
-                    if !(radius_m.is_finite() && *radius_m > 0.0) {
-                        return Err(SimError::BadParameter {
-                            what: "circle obstacle radius",
-                            value: *radius_m,
-                        });
-                    }
-                    discs.push((
-                        RapierPose::from_translation(frame.point(*center)),
-                        SharedShape::new(Ball::new(*radius_m as Real)),
-                    ));
-                }
-            }
-        }
-        let walls = Polyline::new(vertices, Some(indices));
-        rapier.colliders.insert(
-            ColliderBuilder::new(SharedShape::new(walls.clone()))
-                .friction(0.0)
-                .user_data(STATIC_USER_DATA),
-        );
-        for (pose, shape) in &discs {
-            rapier.colliders.insert(
-                ColliderBuilder::new(shape.clone())
-                    .position(*pose)
-                    .friction(0.0)
-                    .user_data(STATIC_USER_DATA),
-            );
-        }
-        let scene = StaticScene {
-            walls,
-            discs: (!discs.is_empty()).then(|| Compound::new(discs)),
-        };
-
-        let count = world.robot_poses.len();
-        let mut robots = Vec::with_capacity(count);
-        for (id, pose) in world.robot_poses.iter().enumerate() {
-            if !(pose.x_m.is_finite() && pose.y_m.is_finite() && pose.heading_rad.is_finite()) {
-                return Err(SimError::NonFiniteGeometry {
-                    what: format!("start pose of robot {id}"),
-                });
-            }
-            let body = rapier.bodies.insert(
-                RigidBodyBuilder::dynamic()
-                    .translation(frame.to_local(pose.x_m, pose.y_m))
-                    .lock_rotations()
-                    .ccd_enabled(false),
-            );
-            let collider = rapier.colliders.insert_with_parent(
-                ColliderBuilder::ball(radius_m as Real)
-                    .mass(mass_kg as Real)
-                    .friction(0.0)
-                    .friction_combine_rule(CoefficientCombineRule::Min)
-                    .restitution(0.0)
-                    .active_events(ActiveEvents::COLLISION_EVENTS)
-                    .user_data(id as u128 + 1),
-                body,
-                &mut rapier.bodies,
-            );
-            robots.push(RobotBody { body, collider });
-        }
-
-        // Start poses as the f32 bodies hold them, so the first tick's motion is exact.
-        let poses: Vec<Pose> = world
-            .robot_poses
-            .iter()
-            .map(|p| {
-                let (x_m, y_m) = frame.to_world(frame.to_local(p.x_m, p.y_m));
-                Pose {
-                    x_m,
-                    y_m,
-                    heading_rad: wrap_angle(p.heading_rad),
-                }
-            })
-            .collect();
+        // The walls go in before the robots: collider handles follow insertion order, and
+        // the run's determinism depends on them.
+        let scene = insert_static_scene(&mut rapier, &frame, world)?;
+        let robots = insert_robots(&mut rapier, &frame, world, &body)?;
+        let poses = start_poses(&frame, world);
         let positions = poses.iter().map(|p| Point::new(p.x_m, p.y_m)).collect();
+        let count = world.robot_poses.len();
         let mut physics = PhysicsWorld {
             rapier,
             frame,
             config,
             substep_s,
             limits,
-            radius_m,
-            wheel_base_m,
+            radius_m: body.radius_m,
+            wheel_base_m: body.wheel_base_m,
             robots,
             commands: vec![Command::STOP; count],
             drive: vec![DriveState::default(); count],

@@ -244,6 +244,13 @@ pub(crate) fn check(file: &WorldFile, robot_count: Option<usize>, problems: &mut
 }
 
 fn check_robot(n: &mut Numbers<'_>, robot: &RobotSpec) {
+    check_body_and_drive(n, robot);
+    check_sonar(n, robot);
+    check_odometry(n, robot);
+    check_sensor_noise(n, robot);
+}
+
+fn check_body_and_drive(n: &mut Numbers<'_>, robot: &RobotSpec) {
     let (lo, hi) = (MIN_ROBOT_RADIUS_M, MAX_ROBOT_RADIUS_M);
     n.between(
         "robot.radius_m",
@@ -273,7 +280,9 @@ fn check_robot(n: &mut Numbers<'_>, robot: &RobotSpec) {
         "°/s²",
         rot,
     );
+}
 
+fn check_sonar(n: &mut Numbers<'_>, robot: &RobotSpec) {
     let sonar = &robot.sonar;
     let (min_m, max_m) = (sonar.min_range_m, sonar.max_range_m);
     let path = "robot.sonar.min_range_m";
@@ -313,7 +322,9 @@ fn check_robot(n: &mut Numbers<'_>, robot: &RobotSpec) {
     let noise = sonar.range_noise_std_m;
     let path = "robot.sonar.range_noise_std_m";
     n.noise(path, "noise standard deviation", "m", noise);
+}
 
+fn check_odometry(n: &mut Numbers<'_>, robot: &RobotSpec) {
     let odo = &robot.odometry;
     let what = "odometry error bound";
     for (path, value) in [
@@ -330,7 +341,10 @@ fn check_robot(n: &mut Numbers<'_>, robot: &RobotSpec) {
         "°/m",
         odo.heading_drift_deg_per_m,
     );
+}
 
+/// The range-and-bearing sensor's and the target detector's noise.
+fn check_sensor_noise(n: &mut Numbers<'_>, robot: &RobotSpec) {
     let what = "noise standard deviation";
     let rb = &robot.range_bearing;
     let path = "robot.range_bearing.range_noise_std_m";
@@ -345,6 +359,13 @@ fn check_robot(n: &mut Numbers<'_>, robot: &RobotSpec) {
 }
 
 fn check_radio(n: &mut Numbers<'_>, radio: &RadioSpec, robot_count: Option<usize>) {
+    check_path_loss(n, radio);
+    check_loss_model(n, radio);
+    check_blackouts_and_partitions(n, radio, robot_count);
+    check_delivery(n, radio);
+}
+
+fn check_path_loss(n: &mut Numbers<'_>, radio: &RadioSpec) {
     if let Some(pl) = &radio.path_loss {
         n.finite(
             "radio.path_loss.tx_power_dbm",
@@ -370,6 +391,9 @@ fn check_radio(n: &mut Numbers<'_>, radio: &RadioSpec, robot_count: Option<usize
             shadow,
         );
     }
+}
+
+fn check_loss_model(n: &mut Numbers<'_>, radio: &RadioSpec) {
     match &radio.loss {
         Some(LossSpec::Bernoulli { probability }) => {
             n.probability(
@@ -396,6 +420,13 @@ fn check_radio(n: &mut Numbers<'_>, radio: &RadioSpec, robot_count: Option<usize
         }
         None => {}
     }
+}
+
+fn check_blackouts_and_partitions(
+    n: &mut Numbers<'_>,
+    radio: &RadioSpec,
+    robot_count: Option<usize>,
+) {
     n.list_length("radio.blackouts", radio.blackouts.len());
     n.list_length("radio.partitions", radio.partitions.len());
     for (i, window) in radio.blackouts.iter().enumerate() {
@@ -431,6 +462,10 @@ fn check_radio(n: &mut Numbers<'_>, radio: &RadioSpec, robot_count: Option<usize
             }
         }
     }
+}
+
+/// Latency, bandwidth, the send queue, duplicates, reordering and corruption.
+fn check_delivery(n: &mut Numbers<'_>, radio: &RadioSpec) {
     if let Some(latency) = &radio.latency {
         let min = latency.min_ticks;
         let path = "radio.latency.min_ticks";

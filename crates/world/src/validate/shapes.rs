@@ -24,6 +24,24 @@ pub(crate) fn coordinate_ok(v: f64) -> bool {
     v.is_finite() && v.abs() <= MAX_COORD_M
 }
 
+/// Whether every vertex has finite coordinates within the format's bound; a problem for
+/// each that has not.
+fn coordinates_ok(path: &str, points: &[PointSpec], problems: &mut Vec<Problem>) -> bool {
+    let mut finite = true;
+    for (i, [x, y]) in points.iter().enumerate() {
+        if !(coordinate_ok(*x) && coordinate_ok(*y)) {
+            problems.push(Problem::new(
+                child_index(path, i),
+                format!(
+                    "vertex coordinates must be finite numbers within ±{MAX_COORD_M} m (got [{x}, {y}])"
+                ),
+            ));
+            finite = false;
+        }
+    }
+    finite
+}
+
 /// Checks a polygon at `path` (`region`, `obstacles[2].polygon`); `what` names it in
 /// messages. Returns it counter-clockwise when valid.
 pub(crate) fn polygon(
@@ -53,19 +71,7 @@ pub(crate) fn polygon(
         ));
         return None;
     }
-    let mut finite = true;
-    for (i, [x, y]) in points.iter().enumerate() {
-        if !(coordinate_ok(*x) && coordinate_ok(*y)) {
-            problems.push(Problem::new(
-                child_index(path, i),
-                format!(
-                    "vertex coordinates must be finite numbers within ±{MAX_COORD_M} m (got [{x}, {y}])"
-                ),
-            ));
-            finite = false;
-        }
-    }
-    if !finite {
+    if !coordinates_ok(path, points, problems) {
         return None;
     }
     let mut vertices: Vec<Point> = points.iter().map(|[x, y]| Point::new(*x, *y)).collect();
