@@ -566,8 +566,8 @@ fn ablate_runs_trisearch_whole_and_without_each_piece() {
         .collect();
     assert_eq!(
         names.len(),
-        28,
-        "trisearch whole and without each of its 27 pieces: {names:?}"
+        27,
+        "trisearch whole and without each of its 26 pieces: {names:?}"
     );
     assert_eq!(names[0], "trisearch");
     assert!(names.contains(&"trisearch without intents"), "{names:?}");

@@ -38,7 +38,7 @@ impl Search {
         } else {
             None
         };
-        let state = self.stage1_state(obs, here, took_from, round);
+        let state = self.stage1_state(obs, here, took_from);
         self.track_stage1_goal(state.on_vertex, tick);
         if state.ready
             && !state.on_vertex
@@ -112,7 +112,6 @@ impl Search {
         obs: &Observation,
         here: Point2<f64>,
         took_from: Option<RobotId>,
-        round: u64,
     ) -> Stage1 {
         let tick = obs.tick;
         // Rule (2): drive to the nearest vertex of the current grid (or, when that one has
@@ -134,14 +133,8 @@ impl Search {
         // per round, and a robot it has not reached yet would settle on a local leader.
         let agreed = core.agree_count >= core.params.agree_rounds
             && (took_from.is_some() || core.leader_rounds >= core.params.leader_rounds);
+        // At the cap without agreement the paper ends on the own average.
         let timed_out = elapsed_s >= core.params.consensus_timeout_s;
-        if timed_out && !agreed && !alone && took_from.is_none() && tick.is_multiple_of(round) {
-            // The cap hit before agreement: the paper ends on the own average; a piece may
-            // freeze another grid.
-            if let Some(grid) = self.pieces.grid_at_cap(core) {
-                self.core.grid = grid;
-            }
-        }
         Stage1 {
             goal,
             on_vertex,

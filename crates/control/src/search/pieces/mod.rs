@@ -36,7 +36,7 @@ mod testkit;
 mod walled_inside;
 
 use nalgebra::Point2;
-use trisearch_lattice::{Grid, VertexIndex, VertexRecord};
+use trisearch_lattice::{VertexIndex, VertexRecord};
 
 use crate::controller::ControllerContext;
 use crate::observation::{Command, Observation, OdometryPose, RobotId};
@@ -182,10 +182,6 @@ pub trait Piece: std::fmt::Debug + Send {
     /// patience (`goal_rank` vertices tried) ends stage 1 where it stands.
     fn ends_stage1_off_vertex(&self, _took_settled: bool, _goal_rank: usize) -> bool {
         false
-    }
-    /// The grid to freeze at the consensus cap without agreement (None: the own average).
-    fn grid_at_cap(&self, _core: &Core) -> Option<Grid> {
-        None
     }
     /// Whether a robot ending stage 1 off a vertex maps from where it stands (else it puts
     /// its nearest vertex in the map).
@@ -378,7 +374,6 @@ pub const TRISEARCH: &[(&str, Make)] = &[
     ("raster-planning", planning::make_raster),
     ("peeling", planning::make_peeling),
     ("settled-grid", stage1::make_settled_grid),
-    ("leader-grid-at-cap", stage1::make_leader_grid_at_cap),
     ("alignment", alignment::make),
     ("new-lattice-when-far", lattices::make),
     ("steady-link-lattice", steady_link::make),
@@ -457,10 +452,6 @@ impl Pieces {
 
     pub fn ends_stage1_off_vertex(&self, took_settled: bool, goal_rank: usize) -> bool {
         self.any(|p| p.ends_stage1_off_vertex(took_settled, goal_rank))
-    }
-
-    pub fn grid_at_cap(&self, core: &Core) -> Option<Grid> {
-        self.first(|p| p.grid_at_cap(core))
     }
 
     pub fn maps_where_stage1_ends(&self) -> bool {

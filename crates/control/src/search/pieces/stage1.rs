@@ -1,12 +1,8 @@
-//! Stage 1's departures that `trisearch` adds: `settled-grid` (a settled neighbour's grid
-//! is taken at once instead of averaged in, and a robot that took one but cannot reach a
-//! vertex leaves that to stage 2) and `leader-grid-at-cap` (at the consensus cap without
-//! agreement, the leader's grid as relayed, so that a connected team freezes one grid).
-
-use trisearch_lattice::Grid;
+//! Stage 1's departure that `trisearch` adds: `settled-grid` (a settled neighbour's grid is
+//! taken at once instead of averaged in, and a robot that took one but cannot reach a
+//! vertex leaves that to stage 2).
 
 use crate::controller::ControllerContext;
-use crate::search::core::Core;
 use crate::search::pieces::Piece;
 
 #[derive(Debug)]
@@ -33,25 +29,6 @@ impl Piece for SettledGrid {
     }
 }
 
-#[derive(Debug)]
-pub struct LeaderGridAtCap;
-
-pub fn make_leader_grid_at_cap(_: &ControllerContext) -> Box<dyn Piece> {
-    Box::new(LeaderGridAtCap)
-}
-
-impl Piece for LeaderGridAtCap {
-    fn name(&self) -> &'static str {
-        "leader-grid-at-cap"
-    }
-
-    /// Every robot of a connected team times out at the same tick, so each freezing its
-    /// own unfinished average would freeze a different grid.
-    fn grid_at_cap(&self, core: &Core) -> Option<Grid> {
-        Some(core.leadership.reference)
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -70,16 +47,6 @@ mod tests {
         assert!(
             !piece.ends_stage1_off_vertex(true, 0),
             "only after the patience ran out"
-        );
-    }
-
-    #[test]
-    fn the_cap_freezes_the_leaders_relayed_grid() {
-        let mut core = core(MissionKind::Explore);
-        core.leadership.reference = Grid::new(nalgebra::Point2::new(0.3, 0.1), 0.2, 2.0);
-        assert_eq!(
-            LeaderGridAtCap.grid_at_cap(&core),
-            Some(core.leadership.reference)
         );
     }
 }
