@@ -598,3 +598,42 @@ fn bad_piece_names_exit_2() {
         "--without works with `trisearch` only",
     );
 }
+
+/// A sweep with `A without P` beside `A` writes ablation.md: one row per variant, the
+/// differences paired by seed; a sweep without such variants writes none.
+#[test]
+fn a_sweep_with_dropped_pieces_writes_the_ablation_table() {
+    let flags = [
+        "worlds/experiment-16.json",
+        "--robots",
+        "2",
+        "--seeds",
+        "2",
+        "--time-limit",
+        "20",
+        "--algorithm",
+        "trisearch",
+        "--quiet",
+    ];
+    let ablated = scratch("ablation");
+    succeeded(&sweep(&flags, &ablated, &["--ablate"]), "ablate");
+    let table = read(&ablated.join("ablation.md"));
+    let rows: Vec<&str> = table.lines().filter(|l| l.starts_with("| `")).collect();
+    assert_eq!(rows.len(), 26, "a row per dropped piece:\n{table}");
+    assert!(
+        table.contains("| (none: `trisearch`) |") && table.contains("| `intents` | "),
+        "{table}"
+    );
+    assert!(
+        rows.iter().all(|r| r.contains("(Δ ")),
+        "every dropped piece against the whole, seed by seed:\n{table}"
+    );
+    let plain = scratch("no-ablation");
+    succeeded(&sweep(&flags, &plain, &[]), "plain sweep");
+    assert!(
+        !plain.join("ablation.md").exists(),
+        "no variants, no ablation.md"
+    );
+    let _ = std::fs::remove_dir_all(&ablated);
+    let _ = std::fs::remove_dir_all(&plain);
+}

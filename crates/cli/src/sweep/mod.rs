@@ -9,6 +9,7 @@
 //! does not depend on `--jobs`, on which run finished first, on interruptions or on
 //! sharding.
 
+mod ablation;
 mod censored;
 mod chart;
 mod coverage_plot;

@@ -1,7 +1,7 @@
 //! The results a sweep (or a merge) leaves in its directory, all made from the journal's
 //! entries in plan order, so that an interrupted and resumed sweep, or merged shards, write
-//! the same bytes as one uninterrupted sweep: runs.csv, table.md, table.csv, plot.svg and
-//! coverage.svg.
+//! the same bytes as one uninterrupted sweep: runs.csv, table.md, table.csv, plot.svg,
+//! coverage.svg, and ablation.md when the sweep has `… without …` variants.
 
 use std::path::Path;
 
@@ -9,7 +9,7 @@ use crate::sweep::files::write_atomically;
 use crate::sweep::journal::Entry;
 use crate::sweep::manifest::Manifest;
 use crate::sweep::record::SweepRun;
-use crate::sweep::{coverage_plot, plot, runs_csv, table};
+use crate::sweep::{ablation, coverage_plot, plot, runs_csv, table};
 
 /// The runs of the entries, in the same order.
 pub fn sweep_runs(entries: &[Entry]) -> Vec<SweepRun> {
@@ -49,6 +49,9 @@ pub fn write(dir: &Path, manifest: &Manifest, entries: &[Entry]) -> Result<(), S
     ];
     for (name, text) in files {
         write_atomically(&dir.join(name), &text)?;
+    }
+    if let Some(text) = ablation::markdown(&runs, &manifest.algorithms, &manifest.robots) {
+        write_atomically(&dir.join("ablation.md"), &text)?;
     }
     Ok(())
 }
