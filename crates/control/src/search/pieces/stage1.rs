@@ -32,8 +32,6 @@ impl Piece for SettledGrid {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::controller::MissionKind;
-    use crate::search::pieces::testkit::core;
 
     #[test]
     fn a_settled_grid_is_taken_and_a_robot_that_took_one_may_leave_stage1_off_vertex() {
