@@ -2,6 +2,7 @@
 //! loss.svg (mission time and coverage against the loss rate), drawn with the sweep's
 //! chart code.
 
+use crate::stress::consensus::ConsensusFigures;
 use crate::stress::measure::RunFigures;
 use crate::stress::scenarios::Scenario;
 use crate::sweep::plot::{Chart, Point, document};
@@ -100,20 +101,15 @@ fn row_figures(runs: &[&RunFigures]) -> RowFigures {
             .iter()
             .try_fold(0.0f64, |worst, c| c.map(|t| worst.max(t)))
     });
-    let consensus = || runs.iter().filter_map(|r| r.consensus);
-    let highest = |values: Vec<f64>| values.into_iter().reduce(f64::max);
+    let highest = |figure: fn(&ConsensusFigures) -> f64| {
+        runs.iter()
+            .filter_map(|r| r.consensus.as_ref().map(figure))
+            .reduce(f64::max)
+    };
     RowFigures {
-        angle_outside_max_deg: highest(
-            consensus()
-                .map(|c| c.angle_outside_rad.to_degrees())
-                .collect(),
-        ),
-        angle_growth_max_deg: highest(
-            consensus()
-                .map(|c| c.angle_growth_rad.to_degrees())
-                .collect(),
-        ),
-        origin_growth_max_m: highest(consensus().map(|c| c.origin_growth_m).collect()),
+        angle_outside_max_deg: highest(|c| c.angle_outside_rad.to_degrees()),
+        angle_growth_max_deg: highest(|c| c.angle_growth_rad.to_degrees()),
+        origin_growth_max_m: highest(|c| c.origin_growth_m),
         ended: runs.iter().filter(|r| r.ended_by_itself()).count(),
         complete: runs.iter().filter(|r| r.complete()).count(),
         time_median_s: median(times.clone()),

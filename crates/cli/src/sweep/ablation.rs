@@ -165,23 +165,7 @@ mod tests {
             algorithm: algorithm.to_owned(),
             robots: 3,
             seed,
-            figures: Figures {
-                world: "w".to_owned(),
-                outcome: "finished_incomplete".to_owned(),
-                sim_time_s: minutes * 60.0,
-                consensus_time_s: None,
-                grids: None,
-                grids_final: None,
-                vertices_total: None,
-                vertices_visited: None,
-                vertex_coverage: None,
-                coverage_complete_time_s: None,
-                area_coverage: area,
-                area_coverage_curve: Vec::new(),
-                area_coverage_times_s: Default::default(),
-                distance_m: Vec::new(),
-                packets: Default::default(),
-            },
+            figures: Figures::of_test("finished_incomplete", minutes * 60.0, area),
         }
     }
 

@@ -108,7 +108,7 @@ impl Search {
     }
 
     fn stage1_state(
-        &mut self,
+        &self,
         obs: &Observation,
         here: Point2<f64>,
         took_from: Option<RobotId>,
