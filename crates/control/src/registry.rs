@@ -48,6 +48,16 @@ pub const ALGORITHMS: &[Algorithm] = &[
         param_values: &[],
     },
     Algorithm {
+        name: "trisearch-holes",
+        summary: "trisearch, then the holes: drives to where its sonar saw space no robot sensed from within r_s (issue 15, experimental)",
+        builds_grid: true,
+        factory: Search::trisearch_holes,
+        pieces: pieces::names_with_holes,
+        without: &[],
+        params: &[],
+        param_values: &[],
+    },
+    Algorithm {
         name: "paper",
         summary: "two-stage grid search as in the paper: consensus grid, nearest unvisited vertex in straight line",
         builds_grid: true,

@@ -13,6 +13,7 @@ pub mod bucket_queue;
 pub mod calibration;
 pub mod consensus;
 pub mod core;
+pub mod coverage;
 pub mod mapping;
 pub mod mission;
 pub mod motion;
@@ -99,6 +100,12 @@ impl Search {
         Box::new(Search::trisearch_without(context, context.pieces_without))
     }
 
+    /// `trisearch-holes`: `trisearch` and `fill-holes`, but the pieces the context leaves out.
+    pub fn trisearch_holes(context: &ControllerContext) -> Box<dyn Controller> {
+        let pieces = Pieces::trisearch_holes(context, context.pieces_without);
+        Box::new(Search::new(context, pieces))
+    }
+
     /// `trisearch` without the pieces named in `without` (see [`pieces::names`]).
     pub fn trisearch_without(context: &ControllerContext, without: &[&str]) -> Search {
         Search::new(context, Pieces::trisearch(context, without))
@@ -177,6 +184,7 @@ impl Search {
             core.params.hits_per_cell,
             self.pieces.raster_mut(),
         );
+        self.pieces.on_sensed(&self.core, obs);
     }
 
     /// Stage 1 or stage 2, and the end test (rule (4): nothing unvisited; rule (5): every

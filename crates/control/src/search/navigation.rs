@@ -198,6 +198,11 @@ impl NavMap {
         });
     }
 
+    /// Changes of what a search over the raster sees, so far.
+    pub fn version(&self) -> u64 {
+        self.version
+    }
+
     /// Chunks held (for the memory bound's tests).
     pub fn chunk_count(&self) -> usize {
         self.chunks.len()

@@ -22,6 +22,9 @@ pub struct Plan {
     pub path: Vec<Point2<f64>>,
     /// Estimated travel length, metres (the ET estimate's basis).
     pub length_m: f64,
+    /// A trip to a place that is not a vertex (odometry frame; the path ends there, and
+    /// `target` is only the vertex nearest it); None: to the target vertex itself.
+    pub spot: Option<Point2<f64>>,
 }
 
 impl Plan {
@@ -31,13 +34,14 @@ impl Plan {
             target,
             path: vec![grid.point(target)],
             length_m: grid.distance_to_vertex_m(here, target),
+            spot: None,
         }
     }
 }
 
 /// How far a route may wind, as a multiple of the longest straight distance in the window,
 /// before the raster search gives up (bounds the search when nothing is reachable).
-const MAX_DETOUR_FACTOR: f64 = 6.0;
+pub const MAX_DETOUR_FACTOR: f64 = 6.0;
 
 /// Goals this much (in grid sides) farther than the nearest are as good as the nearest,
 /// and the one with the fewest goal neighbours among them wins.
@@ -76,6 +80,7 @@ pub fn nearest_on_raster(
         target: candidates[route.goal],
         path: route.waypoints,
         length_m: route.length_m,
+        spot: None,
     })
 }
 

@@ -13,6 +13,7 @@
 //! Targets 0x35  n, n × target id
 //! Walled  0x36  anchor, n, n × vertex i,j (zigzag)
 //! Struck  0x37  anchor, n, n × vertex i,j (zigzag)
+//! Covered 0x38  anchor, n, n × sub-lattice point i,j (zigzag)
 //! ```
 
 use trisearch_lattice::codec::varint::{put_u64, take_u64, unzigzag, zigzag};
@@ -27,6 +28,7 @@ const KIND_INTENT: u8 = 0x34;
 const KIND_TARGETS: u8 = 0x35;
 const KIND_WALLED: u8 = 0x36;
 const KIND_STRUCK: u8 = 0x37;
+const KIND_COVERED: u8 = 0x38;
 
 /// Bearings travel as i16 multiples of this (±3.2767 rad covers (−π, π]).
 const BEARING_UNIT_RAD: f64 = 1e-4;
@@ -108,7 +110,16 @@ pub enum Message {
         anchor: RobotId,
         vertices: Vec<VertexIndex>,
     },
+    /// trisearch: places the sender sensed from within r_s (`fill-holes`), as points of the
+    /// lattice subdivided [`COVER_SUBDIVISION`] times per side under the anchor's naming.
+    Covered {
+        anchor: RobotId,
+        points: Vec<VertexIndex>,
+    },
 }
+
+/// `Message::Covered`'s points lie on the lattice with sides this many times shorter.
+pub const COVER_SUBDIVISION: i32 = 16;
 
 fn put_index(out: &mut Vec<u8>, idx: VertexIndex) {
     put_u64(out, zigzag(i64::from(idx.i)));
@@ -291,6 +302,10 @@ impl Message {
                 out.push(KIND_STRUCK);
                 put_vertex_set(&mut out, *anchor, vertices);
             }
+            Message::Covered { anchor, points } => {
+                out.push(KIND_COVERED);
+                put_vertex_set(&mut out, *anchor, points);
+            }
         }
         out
     }
@@ -346,6 +361,10 @@ impl Message {
             KIND_STRUCK => {
                 let (anchor, vertices) = take_vertex_set(bytes, &mut pos)?;
                 Message::Struck { anchor, vertices }
+            }
+            KIND_COVERED => {
+                let (anchor, points) = take_vertex_set(bytes, &mut pos)?;
+                Message::Covered { anchor, points }
             }
             _ => return None,
         };
@@ -404,6 +423,10 @@ mod tests {
             Message::Struck {
                 anchor: 3,
                 vertices: vec![VertexIndex::new(2, -9)],
+            },
+            Message::Covered {
+                anchor: 0,
+                points: vec![VertexIndex::new(-300, 41), VertexIndex::new(5, 5)],
             },
         ];
         for message in messages {

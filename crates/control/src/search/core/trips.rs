@@ -70,7 +70,11 @@ impl Search {
     fn still_wanted(&self, trip: &Trip, tick: u64) -> bool {
         let target = trip.plan.target;
         if let Some(errand) = trip.errand {
-            return self.pieces.errand_wanted(&self.core, errand, target);
+            return self.pieces.errand_wanted(&self.core, errand, target)
+                && trip
+                    .plan
+                    .spot
+                    .is_none_or(|spot| self.pieces.spot_wanted(errand, &self.core, spot));
         }
         let rule = self.core.goal_rule(tick);
         // Patrol may head for a vertex that is not due; it stays wanted until someone
@@ -101,15 +105,11 @@ impl Search {
             self.choose_next(obs);
             return Command::STOP;
         }
-        let target_point = self.core.grid.point(target);
-        let to_target_m = (target_point - here).norm();
-        if to_target_m <= self.core.arrival_m
-            || self.pieces.arrived_close(&self.core, target, to_target_m)
-        {
-            if let Some(errand) = trip.errand {
-                self.pieces.errand_arrived(errand, target);
-            }
-            self.arrive(target, obs);
+        let target_point = trip
+            .plan
+            .spot
+            .unwrap_or_else(|| self.core.grid.point(target));
+        if self.arrived(&trip, (target_point - here).norm(), obs) {
             return Command::STOP;
         }
         self.on_the_way(here, target, tick);
@@ -147,6 +147,30 @@ impl Search {
         )
     }
 
+    /// Whether the trip ended here, `to_target_m` from its end: at a spot the errand's
+    /// piece is told and the next target chosen; at a vertex the robot arrives (Fig. 5).
+    fn arrived(&mut self, trip: &Trip, to_target_m: f64, obs: &Observation) -> bool {
+        let target = trip.plan.target;
+        if let (Some(spot), Some(errand)) = (trip.plan.spot, trip.errand) {
+            if to_target_m > self.core.arrival_m {
+                return false;
+            }
+            self.pieces.spot_ended(errand, &self.core, spot, true);
+            self.choose_next(obs);
+            return true;
+        }
+        if to_target_m > self.core.arrival_m
+            && !self.pieces.arrived_close(&self.core, target, to_target_m)
+        {
+            return false;
+        }
+        if let Some(errand) = trip.errand {
+            self.pieces.errand_arrived(errand, target);
+        }
+        self.arrive(target, obs);
+        true
+    }
+
     /// What the pieces do on the way, each seeing what the one before did.
     fn on_the_way(&mut self, here: Point2<f64>, target: VertexIndex, tick: u64) {
         let at = self.core.grid.nearest_vertex(here);
@@ -175,12 +199,20 @@ impl Search {
     fn replan(&mut self, obs: &Observation, trip: &mut Trip, switch_m: f64) -> bool {
         let tick = obs.tick;
         let target = trip.plan.target;
-        let fresh = self.pieces.plan_to(&self.core, Core::position(obs), target);
+        let here = Core::position(obs);
+        let fresh = match trip.plan.spot {
+            Some(spot) => self.pieces.plan_to_spot(&self.core, here, spot),
+            None => self.pieces.plan_to(&self.core, here, target),
+        };
         let current = self.core.mode.clone();
         self.choose_next(obs);
         let better = match &self.core.mode {
             Mode::Travel(other) => {
-                other.plan.target != target && other.plan.length_m + switch_m < fresh.length_m
+                // A trip to a spot gives way to a vertex only: spots do not take turns
+                // (each switch would start the ET budget afresh).
+                other.plan.target != target
+                    && other.plan.length_m + switch_m < fresh.length_m
+                    && (trip.plan.spot.is_none() || other.plan.spot.is_none())
             }
             _ => false,
         };
@@ -218,6 +250,11 @@ impl Search {
     /// would stand), else over its budget (ET).
     fn leave_trip(&mut self, trip: &Trip, here: Point2<f64>, tick: u64, walled: bool) {
         let target = trip.plan.target;
+        if let (Some(spot), Some(errand)) = (trip.plan.spot, trip.errand) {
+            // Not a vertex: nothing to give up but the errand.
+            self.pieces.spot_ended(errand, &self.core, spot, false);
+            return;
+        }
         let second_attempt = match trip.errand {
             None => false,
             Some(errand) => match self.pieces.errand_failed(&mut self.core, errand, target) {

@@ -15,6 +15,7 @@ mod aimed_looks;
 mod alignment;
 mod calibration;
 mod fade_walls;
+mod fill_holes;
 mod intents;
 mod keep_right;
 mod lattices;
@@ -172,6 +173,9 @@ pub trait Piece: std::fmt::Debug + Send {
         None
     }
 
+    /// What the robot sensed this tick, at the pose it believes (any stage).
+    fn on_sensed(&mut self, _core: &Core, _obs: &Observation) {}
+
     // ---------------- stage 1 ----------------
 
     /// Whether a settled neighbour's grid is taken at once instead of averaged in.
@@ -246,6 +250,15 @@ pub trait Piece: std::fmt::Debug + Send {
 
     /// The way to `to` (None: straight).
     fn plan_to(&self, _core: &Core, _here: Point2<f64>, _to: VertexIndex) -> Option<Plan> {
+        None
+    }
+    /// The way to a place that is not a vertex: waypoints ending at `to`, and its length
+    /// (None: straight).
+    fn way_to_point(
+        &self,
+        _here: Point2<f64>,
+        _to: Point2<f64>,
+    ) -> Option<(Vec<Point2<f64>>, f64)> {
         None
     }
     /// Rule (4) by this piece's planner (None: nearest in straight line).
@@ -330,6 +343,12 @@ pub trait Piece: std::fmt::Debug + Send {
         true
     }
     fn errand_arrived(&mut self, _errand: Errand, _target: VertexIndex) {}
+    /// Whether the errand's trip to a place that is not a vertex is still worth it.
+    fn spot_wanted(&self, _core: &Core, _spot: Point2<f64>) -> bool {
+        true
+    }
+    /// The errand's trip to `spot` ended, there (`arrived`) or not.
+    fn spot_ended(&mut self, _core: &Core, _spot: Point2<f64>, _arrived: bool) {}
     /// The errand ended without arriving; Some(second attempt) when the core is to give
     /// its target up as for a failed visit. May change the core's pending looks.
     fn errand_failed(
@@ -403,6 +422,19 @@ pub fn names() -> Vec<&'static str> {
     TRISEARCH.iter().map(|(name, _)| *name).collect()
 }
 
+/// `trisearch-holes`: [`TRISEARCH`] with `fill-holes` (issue 15), which is tried after the
+/// fallbacks that visit vertices. Kept out of `trisearch` until it ends its searches as
+/// reliably (docs/algorithm.md, "Filling the holes").
+const HOLES: (&str, Make) = ("fill-holes", fill_holes::make);
+const HOLES_AFTER: &str = "sweep-edges";
+
+/// The names `--without` takes for `trisearch-holes`.
+pub fn names_with_holes() -> Vec<&'static str> {
+    let mut all = names();
+    all.push(HOLES.0);
+    all
+}
+
 impl Pieces {
     /// The `random-grid` baseline's one piece (ref. [31]: a random unvisited neighbour).
     pub fn random_grid(context: &ControllerContext) -> Pieces {
@@ -418,6 +450,20 @@ impl Pieces {
                 .map(|(_, make)| make(context))
                 .collect(),
         )
+    }
+
+    /// `trisearch-holes`'s pieces except those named in `without`.
+    pub fn trisearch_holes(context: &ControllerContext, without: &[&str]) -> Pieces {
+        let mut pieces = Vec::new();
+        for (name, make) in TRISEARCH {
+            if !without.contains(name) {
+                pieces.push(make(context));
+            }
+            if *name == HOLES_AFTER && !without.contains(&HOLES.0) {
+                pieces.push((HOLES.1)(context));
+            }
+        }
+        Pieces(pieces)
     }
 
     fn first<T>(&self, f: impl Fn(&dyn Piece) -> Option<T>) -> Option<T> {
@@ -444,6 +490,12 @@ impl Pieces {
 
     pub fn believed_odometry(&mut self, obs: &Observation) -> Option<OdometryPose> {
         self.0.iter_mut().find_map(|p| p.believed_odometry(obs))
+    }
+
+    pub fn on_sensed(&mut self, core: &Core, obs: &Observation) {
+        for p in &mut self.0 {
+            p.on_sensed(core, obs);
+        }
     }
 
     pub fn takes_settled_grid(&self) -> bool {
@@ -528,6 +580,20 @@ impl Pieces {
     pub fn plan_to(&self, core: &Core, here: Point2<f64>, to: VertexIndex) -> Plan {
         self.first(|p| p.plan_to(core, here, to))
             .unwrap_or_else(|| Plan::straight(&core.grid, here, to))
+    }
+
+    /// The way to a place that is not a vertex (a piece's errand): the first piece's
+    /// planner, else straight.
+    pub fn plan_to_spot(&self, core: &Core, here: Point2<f64>, spot: Point2<f64>) -> Plan {
+        let (path, length_m) = self
+            .first(|p| p.way_to_point(here, spot))
+            .unwrap_or_else(|| (vec![spot], (spot - here).norm()));
+        Plan {
+            target: core.grid.nearest_vertex(spot),
+            path,
+            length_m,
+            spot: Some(spot),
+        }
     }
 
     /// Rule (4): the first piece's planner, else the nearest in straight line (the paper).
@@ -621,6 +687,14 @@ impl Pieces {
 
     pub fn errand_arrived(&mut self, errand: Errand, target: VertexIndex) {
         self.0[errand.by].errand_arrived(errand, target);
+    }
+
+    pub fn spot_wanted(&self, errand: Errand, core: &Core, spot: Point2<f64>) -> bool {
+        self.0[errand.by].spot_wanted(core, spot)
+    }
+
+    pub fn spot_ended(&mut self, errand: Errand, core: &Core, spot: Point2<f64>, arrived: bool) {
+        self.0[errand.by].spot_ended(core, spot, arrived);
     }
 
     pub fn errand_failed(

@@ -12,7 +12,7 @@ use crate::search::core::Core;
 use crate::search::navigation::NavMap;
 use crate::search::params::Params;
 use crate::search::pieces::{Piece, Pieces};
-use crate::search::planner::{Plan, nearest_on_raster};
+use crate::search::planner::{MAX_DETOUR_FACTOR, Plan, nearest_on_raster};
 
 /// Wall influence when driving planned legs (the paper's field: 0.6 m).
 const LEG_WALL_INFLUENCE_M: f64 = 0.35;
@@ -43,6 +43,12 @@ impl Piece for RasterPlanning {
 
     fn plan_to(&self, core: &Core, here: Point2<f64>, to: VertexIndex) -> Option<Plan> {
         nearest_on_raster(&core.grid, &self.0, here, &[to], false)
+    }
+
+    fn way_to_point(&self, here: Point2<f64>, to: Point2<f64>) -> Option<(Vec<Point2<f64>>, f64)> {
+        let max_m = MAX_DETOUR_FACTOR * (to - here).norm() + 20.0;
+        let route = self.0.nearest(here, &[to], max_m)?;
+        Some((route.waypoints, route.length_m))
     }
 
     fn choose(

@@ -1,0 +1,435 @@
+//! What one robot knows of the area it and its team have sensed, from its sonar alone: a
+//! raster in its odometry frame whose cells are *seen* (a sonar ring showed them empty) and
+//! *covered* (they were also within the sensing range r_s of the robot, or a neighbour said
+//! so). A seen cell that is not covered is a hole in the search.
+//!
+//! The view of one sonar ring is the star-shaped polygon through its echo points (a ray
+//! with no echo ends at the sonar's reach): between two neighbouring transducers the
+//! boundary is the chord through their end points, which follows a straight wall exactly.
+//! Where the two ranges differ a lot (a door jamb or a corner between the beams, behind
+//! which the chord would cut) or the beams are far apart, the shorter range bounds the
+//! whole sector instead: what is claimed seen must have been in sight.
+
+use std::collections::BTreeMap;
+use std::f64::consts::TAU;
+
+use nalgebra::{Point2, Vector2};
+
+/// Side of a raster cell, metres (about the ground truth's r_s/6 on the paper's grid).
+pub const CELL_M: f64 = 0.2;
+const CHUNK: i32 = 16;
+/// A cell counts as in view when its centre lies this far inside the view's boundary.
+const INSIDE_M: f64 = 0.05;
+/// Two neighbouring ranges differ "a lot" beyond this ratio or this difference.
+const JUMP_RATIO: f64 = 1.6;
+const JUMP_M: f64 = 0.8;
+/// Neighbouring transducers farther apart than this leave their sector to the shorter.
+const WIDE_SECTOR_RAD: f64 = 50.0 * std::f64::consts::PI / 180.0;
+
+const SEEN: u8 = 1;
+/// One bit per quarter of a cell: the quarter's centre was within range. A cell is covered
+/// when all four are, so a cell straddling the edge of a sensing disc stays a hole.
+const QUARTERS: [u8; 4] = [2, 4, 8, 16];
+const COVERED: u8 = 2 | 4 | 8 | 16;
+/// Covered by this robot's own view (what it tells its neighbours).
+const OWN: u8 = 32;
+/// Given up: a visit meant to cover it did not.
+const DROPPED: u8 = 64;
+/// The quarters' centres, from the cell's centre.
+const QUARTER_OFFSETS_M: [(f64, f64); 4] = [
+    (-CELL_M / 4.0, -CELL_M / 4.0),
+    (CELL_M / 4.0, -CELL_M / 4.0),
+    (-CELL_M / 4.0, CELL_M / 4.0),
+    (CELL_M / 4.0, CELL_M / 4.0),
+];
+
+pub type Cell = (i32, i32);
+
+pub fn cell_of(p: Point2<f64>) -> Cell {
+    let c = |x: f64| (x / CELL_M).floor().clamp(-1e8, 1e8) as i32;
+    (c(p.x), c(p.y))
+}
+
+pub fn centre(c: Cell) -> Point2<f64> {
+    Point2::new(
+        (f64::from(c.0) + 0.5) * CELL_M,
+        (f64::from(c.1) + 0.5) * CELL_M,
+    )
+}
+
+/// One ray of a sonar ring, from the robot's centre: its direction in the odometry frame
+/// and how far from the centre the space was shown empty.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ViewRay {
+    pub angle_rad: f64,
+    pub reach_m: f64,
+}
+
+/// The seen and covered cells.
+#[derive(Debug, Clone, Default)]
+pub struct SightMap {
+    chunks: BTreeMap<Cell, Box<[u8]>>,
+    /// Cells this robot covered and has not told its neighbours yet.
+    untold: Vec<Cell>,
+    /// Counts changes of the holes (a cell seen, covered or dropped).
+    version: u64,
+}
+
+impl SightMap {
+    pub fn version(&self) -> u64 {
+        self.version
+    }
+
+    fn flags(&self, c: Cell) -> u8 {
+        let key = (c.0.div_euclid(CHUNK), c.1.div_euclid(CHUNK));
+        self.chunks.get(&key).map_or(0, |chunk| chunk[index(c)])
+    }
+
+    fn set(&mut self, c: Cell, flags: u8) -> bool {
+        let key = (c.0.div_euclid(CHUNK), c.1.div_euclid(CHUNK));
+        let chunk = self
+            .chunks
+            .entry(key)
+            .or_insert_with(|| vec![0u8; (CHUNK * CHUNK) as usize].into_boxed_slice());
+        let cell = &mut chunk[index(c)];
+        let fresh = *cell & flags != flags;
+        if fresh {
+            *cell |= flags;
+            self.version += 1;
+        }
+        fresh
+    }
+
+    pub fn seen(&self, p: Point2<f64>) -> bool {
+        self.flags(cell_of(p)) & SEEN != 0
+    }
+
+    pub fn covered(&self, p: Point2<f64>) -> bool {
+        self.flags(cell_of(p)) & COVERED == COVERED
+    }
+
+    /// Marks what one sonar ring taken from `centre_at` shows: every cell inside the view
+    /// is seen, and each quarter of it inside the view and within `covered_m` of the
+    /// centre is covered.
+    pub fn mark_view(&mut self, centre_at: Point2<f64>, rays: &[ViewRay], covered_m: f64) {
+        let Some(view) = View::new(rays) else {
+            return;
+        };
+        let reach_cells = (view.max_reach_m / CELL_M).ceil() as i32 + 1;
+        let (cx, cy) = cell_of(centre_at);
+        for x in cx - reach_cells..=cx + reach_cells {
+            for y in cy - reach_cells..=cy + reach_cells {
+                let d = centre((x, y)) - centre_at;
+                let rho = d.norm();
+                if rho > view.max_reach_m || rho > view.boundary_m(d.y.atan2(d.x)) - INSIDE_M {
+                    continue;
+                }
+                let mut flags = SEEN;
+                if rho <= covered_m + CELL_M {
+                    flags |= view.quarters_within(d, covered_m);
+                }
+                self.mark_own((x, y), flags);
+            }
+        }
+    }
+
+    fn mark_own(&mut self, c: Cell, flags: u8) {
+        let before = self.flags(c);
+        self.set(c, flags);
+        let now = before | flags;
+        if now & COVERED == COVERED && before & COVERED != COVERED && flags & COVERED != 0 {
+            self.set(c, OWN);
+            self.untold.push(c);
+        }
+    }
+
+    /// A neighbour covered the cell holding `p`.
+    pub fn mark_covered_by_team(&mut self, p: Point2<f64>) {
+        self.set(cell_of(p), SEEN | COVERED);
+    }
+
+    /// Gives up the holes within `radius_m` of `p` that `keep` does not keep.
+    pub fn drop_holes_near(
+        &mut self,
+        p: Point2<f64>,
+        radius_m: f64,
+        keep: impl Fn(Point2<f64>) -> bool,
+    ) {
+        for c in self.holes_near(p, radius_m) {
+            if !keep(centre(c)) {
+                self.set(c, DROPPED);
+            }
+        }
+    }
+
+    /// The holes (seen, not covered, not given up) within `radius_m` of `p`.
+    pub fn holes_near(&self, p: Point2<f64>, radius_m: f64) -> Vec<Cell> {
+        let reach = (radius_m / CELL_M).ceil() as i32 + 1;
+        let (cx, cy) = cell_of(p);
+        let mut found = Vec::new();
+        for x in cx - reach..=cx + reach {
+            for y in cy - reach..=cy + reach {
+                if is_hole(self.flags((x, y))) && (centre((x, y)) - p).norm() <= radius_m {
+                    found.push((x, y));
+                }
+            }
+        }
+        found
+    }
+
+    /// Every hole, in cell order.
+    pub fn holes(&self) -> Vec<Cell> {
+        let mut found = Vec::new();
+        for (key, chunk) in &self.chunks {
+            for (k, flags) in chunk.iter().enumerate() {
+                if is_hole(*flags) {
+                    let k = k as i32;
+                    found.push((key.0 * CHUNK + k % CHUNK, key.1 * CHUNK + k / CHUNK));
+                }
+            }
+        }
+        found.sort_unstable();
+        found
+    }
+
+    /// The cells covered by the own view since the last call.
+    pub fn take_untold(&mut self) -> Vec<Cell> {
+        std::mem::take(&mut self.untold)
+    }
+}
+
+/// Side of a cell of [`Echoes`], metres.
+const ECHO_CELL_M: f64 = 0.1;
+
+/// The robot's own sonar echoes, for sight lines: a line of sight is clear when it passes
+/// no cell next to an echo (one cell either side, so that the gaps between the echoes
+/// along a wall do not let a line through).
+#[derive(Debug, Clone, Default)]
+pub struct Echoes {
+    cells: std::collections::BTreeSet<Cell>,
+}
+
+impl Echoes {
+    fn cell(p: Point2<f64>) -> Cell {
+        let c = |x: f64| (x / ECHO_CELL_M).floor().clamp(-1e8, 1e8) as i32;
+        (c(p.x), c(p.y))
+    }
+
+    pub fn record(&mut self, hit: Point2<f64>) {
+        if hit.x.is_finite() && hit.y.is_finite() {
+            let (x, y) = Echoes::cell(hit);
+            for dx in -1..=1 {
+                for dy in -1..=1 {
+                    self.cells.insert((x + dx, y + dy));
+                }
+            }
+        }
+    }
+
+    /// Whether the line from `from` to `to` passes no echo, short of its last `end_m`
+    /// (the end may lie next to a wall).
+    pub fn clear(&self, from: Point2<f64>, to: Point2<f64>, end_m: f64) -> bool {
+        let d = to - from;
+        let length_m = d.norm();
+        let free_m = length_m - end_m;
+        if free_m <= 0.0 {
+            return true;
+        }
+        let step_m = ECHO_CELL_M / 2.0;
+        let steps = (free_m / step_m).ceil() as usize;
+        (0..=steps).all(|k| {
+            let t = (k as f64 * step_m).min(free_m) / length_m;
+            !self.cells.contains(&Echoes::cell(from + d * t))
+        })
+    }
+}
+
+fn is_hole(flags: u8) -> bool {
+    flags & SEEN != 0 && flags & COVERED != COVERED && flags & DROPPED == 0
+}
+
+fn index(c: Cell) -> usize {
+    (c.1.rem_euclid(CHUNK) * CHUNK + c.0.rem_euclid(CHUNK)) as usize
+}
+
+/// A sonar ring as a star-shaped polygon around the robot's centre.
+struct View {
+    /// Rays by angle in [0, 2π).
+    rays: Vec<ViewRay>,
+    max_reach_m: f64,
+}
+
+impl View {
+    fn new(rays: &[ViewRay]) -> Option<View> {
+        let mut rays: Vec<ViewRay> = rays
+            .iter()
+            .filter(|r| r.angle_rad.is_finite() && r.reach_m.is_finite() && r.reach_m > 0.0)
+            .map(|r| ViewRay {
+                angle_rad: r.angle_rad.rem_euclid(TAU),
+                reach_m: r.reach_m,
+            })
+            .collect();
+        if rays.len() < 3 {
+            return None;
+        }
+        rays.sort_by(|a, b| a.angle_rad.total_cmp(&b.angle_rad));
+        let max_reach_m = rays.iter().map(|r| r.reach_m).fold(0.0, f64::max);
+        Some(View { rays, max_reach_m })
+    }
+
+    /// The quarter bits of the cell at `d` from the centre whose quarter centres lie in
+    /// the view and within `covered_m`.
+    fn quarters_within(&self, d: Vector2<f64>, covered_m: f64) -> u8 {
+        QUARTERS
+            .iter()
+            .zip(QUARTER_OFFSETS_M)
+            .filter(|(_, (ox, oy))| {
+                let q = d + Vector2::new(*ox, *oy);
+                let rho = q.norm();
+                rho <= covered_m && rho <= self.boundary_m(q.y.atan2(q.x)) - INSIDE_M
+            })
+            .fold(0, |bits, (bit, _)| bits | bit)
+    }
+
+    /// How far from the centre the view reaches in direction `angle_rad`.
+    fn boundary_m(&self, angle_rad: f64) -> f64 {
+        let a = angle_rad.rem_euclid(TAU);
+        let n = self.rays.len();
+        let after = self.rays.partition_point(|r| r.angle_rad <= a) % n;
+        let before = (after + n - 1) % n;
+        let (r0, r1) = (self.rays[before], self.rays[after]);
+        let span = (r1.angle_rad - r0.angle_rad).rem_euclid(TAU);
+        let (short, long) = (r0.reach_m.min(r1.reach_m), r0.reach_m.max(r1.reach_m));
+        if span > WIDE_SECTOR_RAD || long > short * JUMP_RATIO || long - short > JUMP_M {
+            return short;
+        }
+        let e0 = direction(r0.angle_rad) * r0.reach_m;
+        let e1 = direction(r1.angle_rad) * r1.reach_m;
+        let edge = e1 - e0;
+        let u = direction(a);
+        let denominator = cross(u, edge);
+        if denominator.abs() < 1e-12 {
+            return short;
+        }
+        (cross(e0, edge) / denominator).clamp(0.0, long)
+    }
+}
+
+fn direction(angle_rad: f64) -> Vector2<f64> {
+    Vector2::new(angle_rad.cos(), angle_rad.sin())
+}
+
+fn cross(a: Vector2<f64>, b: Vector2<f64>) -> f64 {
+    a.x * b.y - a.y * b.x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A ring of `n` evenly spaced rays, each reaching `reach(angle)`.
+    fn ring(n: usize, reach: impl Fn(f64) -> f64) -> Vec<ViewRay> {
+        (0..n)
+            .map(|k| {
+                let angle_rad = TAU * k as f64 / n as f64;
+                ViewRay {
+                    angle_rad,
+                    reach_m: reach(angle_rad),
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_straight_wall_bounds_the_view_along_its_line() {
+        // A wall along x = 1: rays towards +x end on it, the others reach 3 m.
+        let rays = ring(16, |a| if a.cos() > 0.35 { 1.0 / a.cos() } else { 3.0 });
+        let mut map = SightMap::default();
+        map.mark_view(Point2::origin(), &rays, 1.15);
+        assert!(map.seen(Point2::new(0.85, 0.3)), "just before the wall");
+        assert!(map.covered(Point2::new(0.85, 0.3)));
+        assert!(!map.seen(Point2::new(1.1, 0.3)), "behind the wall");
+        assert!(map.seen(Point2::new(-2.5, 0.1)), "far, free");
+        assert!(!map.covered(Point2::new(-2.5, 0.1)), "beyond r_s");
+        assert_eq!(map.holes_near(Point2::new(-2.5, 0.1), 0.1).len(), 1);
+    }
+
+    #[test]
+    fn nothing_behind_a_jamb_between_two_beams_is_claimed() {
+        // One beam stops at 0.6 m on a jamb, its neighbour runs on 3 m past it: the chord
+        // between their ends would cut behind the jamb.
+        let rays = ring(16, |a| if a.abs() < 0.1 { 0.6 } else { 3.0 });
+        let mut map = SightMap::default();
+        map.mark_view(Point2::origin(), &rays, 1.15);
+        let behind = Point2::new(1.2, 0.25);
+        assert!(
+            !map.seen(behind),
+            "the sector is bounded by the jamb's range"
+        );
+    }
+
+    #[test]
+    fn the_own_covered_cells_are_told_once_and_team_cover_fills_holes() {
+        let rays = ring(16, |_| 3.0);
+        let mut map = SightMap::default();
+        map.mark_view(Point2::origin(), &rays, 1.15);
+        let told = map.take_untold();
+        assert!(told.len() > 50, "{} cells", told.len());
+        map.mark_view(Point2::origin(), &rays, 1.15);
+        assert!(map.take_untold().is_empty(), "nothing new");
+        let hole = Point2::new(2.1, 0.1);
+        assert_eq!(map.holes_near(hole, 0.05).len(), 1);
+        map.mark_covered_by_team(hole);
+        assert!(map.holes_near(hole, 0.05).is_empty());
+        assert!(
+            map.take_untold().is_empty(),
+            "what others covered is theirs to tell"
+        );
+    }
+
+    #[test]
+    fn dropped_holes_stay_dropped_and_kept_ones_stay_holes() {
+        let rays = ring(16, |_| 3.0);
+        let mut map = SightMap::default();
+        map.mark_view(Point2::origin(), &rays, 1.15);
+        let before = map.holes().len();
+        let p = Point2::new(2.0, 0.0);
+        map.drop_holes_near(p, 0.5, |c| c.y > 0.0);
+        let after = map.holes().len();
+        assert!(after < before);
+        assert!(map.holes_near(p, 0.5).iter().all(|c| centre(*c).y > 0.0));
+        let v = map.version();
+        map.drop_holes_near(p, 0.5, |_| true);
+        assert_eq!(map.version(), v, "keeping all changes nothing");
+    }
+
+    #[test]
+    fn a_sight_line_through_a_wall_of_sparse_echoes_is_not_clear() {
+        let mut echoes = Echoes::default();
+        // Echoes every 0.25 m along x = 1.
+        for k in -8..=8 {
+            echoes.record(Point2::new(1.0, f64::from(k) * 0.25));
+        }
+        let from = Point2::new(0.0, 0.1);
+        assert!(
+            !echoes.clear(from, Point2::new(2.0, 0.2), 0.2),
+            "through it"
+        );
+        assert!(echoes.clear(from, Point2::new(0.95, 0.2), 0.2), "up to it");
+        assert!(echoes.clear(from, Point2::new(0.0, 1.5), 0.2), "along it");
+    }
+
+    #[test]
+    fn too_few_rays_show_nothing() {
+        let mut map = SightMap::default();
+        map.mark_view(
+            Point2::origin(),
+            &[ViewRay {
+                angle_rad: 0.0,
+                reach_m: 2.0,
+            }],
+            1.0,
+        );
+        assert!(map.holes().is_empty() && !map.seen(Point2::origin()));
+    }
+}

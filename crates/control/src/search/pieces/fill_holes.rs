@@ -1,0 +1,477 @@
+//! `fill-holes` (issue 15): the paper's guarantee covers the vertices, not the area; the
+//! bands along walls, vertex-less corridors and alcoves are sensed only in passing. The
+//! robot keeps a [`SightMap`] of what its sonar has shown empty and what it has been within
+//! r_s of, learns from its neighbours what they covered (a grow-only set, merged by union,
+//! so that no two robots close the same hole), and when rule (4) and the other fallbacks
+//! have nothing left, drives to the nearest place from which a hole is within r_s.
+
+use std::cell::RefCell;
+use std::collections::BTreeSet;
+
+use nalgebra::Point2;
+use trisearch_lattice::{Grid, VertexIndex};
+
+use crate::controller::{ControllerContext, MissionKind, Phase};
+use crate::observation::{Observation, RobotId};
+use crate::search::core::Core;
+use crate::search::coverage::{CELL_M, Cell, Echoes, SightMap, ViewRay, cell_of, centre};
+use crate::search::navigation::NavMap;
+use crate::search::params::free_margin_m;
+use crate::search::pieces::{Choosing, Errand, Fallback, Piece};
+use crate::search::planner::MAX_DETOUR_FACTOR;
+use crate::search::wire::{COVER_SUBDIVISION, Message};
+
+/// A quarter of a cell counts as covered when its centre is this much inside r_s (half the
+/// quarter's diagonal: then the whole quarter was in range).
+const COVER_SLACK_M: f64 = 0.075;
+/// The robot marks a new view after moving or turning this much.
+const VIEW_STEP_M: f64 = 0.05;
+const VIEW_TURN_RAD: f64 = 0.1;
+/// Where a hole cannot be stood on, places this far from it are tried, in this many
+/// directions each (nearest first).
+const VIEWPOINT_RINGS_M: [f64; 3] = [0.25, 0.5, 0.75];
+const VIEWPOINT_DIRECTIONS: usize = 12;
+/// A sight line to a hole is checked against the own echoes up to this far from the hole
+/// (the hole itself may touch a wall, and the echoes are widened by a cell).
+const SIGHT_END_M: f64 = 0.25;
+/// Echoes this close to a neighbour (centre) are that robot, not a wall (as in map making).
+const ROBOT_ECHO_EXTRA_M: f64 = 0.35;
+/// Covered cells per packet.
+const POINTS_PER_PACKET: usize = 96;
+
+#[derive(Debug)]
+pub struct FillHoles {
+    sight: SightMap,
+    echoes: Echoes,
+    /// r_s less the slack: what a view covers.
+    covered_m: f64,
+    radius_m: f64,
+    /// The clearance of a vertex (map making's margin): a viewpoint keeps it too.
+    margin_m: f64,
+    sonar_max_m: f64,
+    mission: MissionKind,
+    last_view: Option<(Point2<f64>, f64)>,
+    /// Viewpoints already driven to (or tried): never proposed again.
+    spent: BTreeSet<Cell>,
+    /// The versions (sight, raster, map) and the robot's cell at which no hole was within
+    /// reach: nothing to search again until one changes.
+    nothing_at: RefCell<Option<(u64, u64, u64, Cell)>>,
+}
+
+pub fn make(context: &ControllerContext) -> Box<dyn Piece> {
+    Box::new(FillHoles {
+        sight: SightMap::default(),
+        echoes: Echoes::default(),
+        covered_m: (context.sensing_range_m - COVER_SLACK_M).max(0.0),
+        radius_m: context.radius_m,
+        margin_m: free_margin_m(context.radius_m),
+        sonar_max_m: context.sonar_max_range_m,
+        mission: context.mission,
+        last_view: None,
+        spent: BTreeSet::new(),
+        nothing_at: RefCell::new(None),
+    })
+}
+
+impl FillHoles {
+    fn active(&self) -> bool {
+        self.mission != MissionKind::Patrol
+    }
+
+    /// The sonar ring as rays from the robot's centre; the echoes off walls are kept.
+    fn view_rays(&mut self, obs: &Observation) -> Vec<ViewRay> {
+        let pose = &obs.odometry;
+        let here = Point2::new(pose.x_m, pose.y_m);
+        let robots: Vec<Point2<f64>> = obs
+            .neighbours
+            .iter()
+            .filter(|n| n.range_m.is_finite() && n.bearing_rad.is_finite())
+            .map(|n| here + direction(pose.heading_rad + n.bearing_rad) * n.range_m)
+            .collect();
+        let mut rays = Vec::with_capacity(obs.sonar.len());
+        for reading in &obs.sonar {
+            let angle_rad = pose.heading_rad + reading.bearing_rad;
+            let range_m = reading.range_m.clamp(0.0, self.sonar_max_m);
+            let reach_m = self.radius_m + range_m;
+            let hit = here + direction(angle_rad) * reach_m;
+            let robot = robots
+                .iter()
+                .any(|r| (hit - r).norm() < self.radius_m + ROBOT_ECHO_EXTRA_M);
+            if range_m < self.sonar_max_m - 1e-6 && !robot {
+                self.echoes.record(hit);
+            }
+            rays.push(ViewRay { angle_rad, reach_m });
+        }
+        rays
+    }
+
+    /// The holes worth a trip: not within reach of a vertex rule (4) still wants (its
+    /// visit will cover them).
+    fn open_holes(&self, core: &Core, tick: u64) -> Vec<Cell> {
+        let rule = core.goal_rule(tick);
+        self.sight
+            .holes()
+            .into_iter()
+            .filter(|c| {
+                !core
+                    .grid
+                    .vertices_within(centre(*c), self.covered_m)
+                    .into_iter()
+                    .any(|v| core.map.get(v).is_some_and(|r| rule.accepts(r)))
+            })
+            .collect()
+    }
+
+    /// Where to stand to sense the hole at `hole`: the hole itself when the robot fits
+    /// there, else the nearest place around it that it fits on with a clear sight line.
+    fn viewpoint(&self, nav: Option<&NavMap>, hole: Point2<f64>) -> Option<Point2<f64>> {
+        // With the margin of a vertex first; where nothing that wide is near (a corridor
+        // narrower than two margins), with the raster's clearance alone.
+        [self.margin_m, self.radius_m]
+            .into_iter()
+            .find_map(|clearance_m| self.viewpoint_with(nav, hole, clearance_m))
+    }
+
+    fn viewpoint_with(
+        &self,
+        nav: Option<&NavMap>,
+        hole: Point2<f64>,
+        clearance_m: f64,
+    ) -> Option<Point2<f64>> {
+        let fits = |p: Point2<f64>| nav.is_none_or(|n| self.clear_around(n, p, clearance_m));
+        let unspent = |p: Point2<f64>| !self.spent.contains(&cell_of(p));
+        if fits(hole) && unspent(hole) {
+            return Some(hole);
+        }
+        nav?;
+        VIEWPOINT_RINGS_M
+            .iter()
+            .filter(|ring_m| **ring_m <= self.covered_m - CELL_M)
+            .flat_map(|ring_m| {
+                (0..VIEWPOINT_DIRECTIONS).map(move |k| {
+                    let a = std::f64::consts::TAU * k as f64 / VIEWPOINT_DIRECTIONS as f64;
+                    hole + nalgebra::Vector2::new(a.cos(), a.sin()) * *ring_m
+                })
+            })
+            .find(|p| fits(*p) && unspent(*p) && self.echoes.clear(*p, hole, SIGHT_END_M))
+    }
+
+    /// Whether the robot can stand at `p` with the margin of a vertex to the walls (the
+    /// raster keeps its radius; the wall avoidance keeps it off the last few centimetres).
+    fn clear_around(&self, nav: &NavMap, p: Point2<f64>, clearance_m: f64) -> bool {
+        let extra_m = clearance_m - self.radius_m;
+        !nav.blocked(p)
+            && (extra_m <= 0.0
+                || (0..8).all(|k| {
+                    let a = std::f64::consts::TAU * f64::from(k) / 8.0;
+                    !nav.blocked(p + direction(a) * extra_m)
+                }))
+    }
+
+    fn versions(&self, ctx: &Choosing) -> (u64, u64, u64, Cell) {
+        let nav = ctx.pieces.raster().map_or(0, NavMap::version);
+        (
+            self.sight.version(),
+            nav,
+            ctx.core.map.version(),
+            cell_of(ctx.here),
+        )
+    }
+}
+
+/// A point of the robot's odometry frame as a point of the subdivided lattice.
+fn to_lattice(grid: &Grid, p: Point2<f64>) -> VertexIndex {
+    let (u, v) = grid.lattice_coords(p);
+    let k = f64::from(COVER_SUBDIVISION);
+    let round = |x: f64| (x * k).round().clamp(-1e9, 1e9) as i32;
+    VertexIndex::new(round(u), round(v))
+}
+
+fn from_lattice(grid: &Grid, point: VertexIndex) -> Point2<f64> {
+    let (a, b) = grid.basis();
+    let k = f64::from(COVER_SUBDIVISION);
+    grid.origin + a * (f64::from(point.i) / k) + b * (f64::from(point.j) / k)
+}
+
+impl Piece for FillHoles {
+    fn name(&self) -> &'static str {
+        "fill-holes"
+    }
+
+    fn on_sensed(&mut self, _core: &Core, obs: &Observation) {
+        let here = Point2::new(obs.odometry.x_m, obs.odometry.y_m);
+        let heading = obs.odometry.heading_rad;
+        if !(self.active() && here.x.is_finite() && here.y.is_finite()) {
+            return;
+        }
+        let moved = self.last_view.is_none_or(|(p, h)| {
+            (p - here).norm() >= VIEW_STEP_M
+                || trisearch_lattice::normalize_angle(heading - h).abs() >= VIEW_TURN_RAD
+        });
+        if moved {
+            self.last_view = Some((here, heading));
+            let rays = self.view_rays(obs);
+            self.sight.mark_view(here, &rays, self.covered_m);
+        }
+    }
+
+    fn on_message(&mut self, core: &Core, _: RobotId, message: &Message, _: u64) {
+        if let Message::Covered { anchor, points } = message
+            && *anchor == core.anchor
+            && core.phase != Phase::Consensus
+        {
+            for point in points {
+                self.sight
+                    .mark_covered_by_team(from_lattice(&core.grid, *point));
+            }
+        }
+    }
+
+    /// What the own views covered, on the team's lattice, every map delta.
+    fn outgoing(&mut self, core: &Core, tick: u64, out: &mut Vec<Message>) {
+        let due = (tick + u64::from(core.id)).is_multiple_of(core.params.delta_ticks.max(1));
+        if !self.active() || !due {
+            return;
+        }
+        let told: Vec<VertexIndex> = self
+            .sight
+            .take_untold()
+            .into_iter()
+            .map(|c| to_lattice(&core.grid, centre(c)))
+            .collect();
+        for part in told.chunks(POINTS_PER_PACKET) {
+            out.push(Message::Covered {
+                anchor: core.anchor,
+                points: part.to_vec(),
+            });
+        }
+    }
+
+    fn fallback(&self, ctx: &Choosing) -> Option<Fallback> {
+        if !self.active() {
+            return None;
+        }
+        let versions = self.versions(ctx);
+        if *self.nothing_at.borrow() == Some(versions) {
+            return None;
+        }
+        let nav = ctx.pieces.raster();
+        let mut seen = BTreeSet::new();
+        let spots: Vec<Point2<f64>> = self
+            .open_holes(ctx.core, ctx.tick)
+            .into_iter()
+            .filter_map(|c| self.viewpoint(nav, centre(c)))
+            .filter(|p| seen.insert(cell_of(*p)))
+            .collect();
+        let found = nearest_spot(nav, ctx.here, &spots);
+        if found.is_none() {
+            *self.nothing_at.borrow_mut() = Some(versions);
+        }
+        let (spot, path, length_m) = found?;
+        Some(Fallback {
+            plan: crate::search::planner::Plan {
+                target: ctx.core.grid.nearest_vertex(spot),
+                path,
+                length_m,
+                spot: Some(spot),
+            },
+            errand: Some(None),
+        })
+    }
+
+    /// A trip to a hole claims no vertex and finds none walled.
+    fn errand_claims(&self, _: Errand) -> bool {
+        false
+    }
+
+    fn spot_wanted(&self, _core: &Core, spot: Point2<f64>) -> bool {
+        !self
+            .sight
+            .holes_near(spot, self.covered_m - CELL_M)
+            .is_empty()
+    }
+
+    /// The holes the robot should have sensed from there but did not are given up (the
+    /// sonar showed them, nothing stands between, yet they are not covered); those behind
+    /// an echo stay, for another place to see.
+    fn spot_ended(&mut self, core: &Core, spot: Point2<f64>, arrived: bool) {
+        self.spent.insert(cell_of(spot));
+        let from = if arrived { core.here } else { spot };
+        let echoes = &self.echoes;
+        self.sight
+            .drop_holes_near(from, self.covered_m - CELL_M, |c| {
+                !echoes.clear(from, c, SIGHT_END_M)
+            });
+    }
+}
+
+fn direction(angle_rad: f64) -> nalgebra::Vector2<f64> {
+    nalgebra::Vector2::new(angle_rad.cos(), angle_rad.sin())
+}
+
+/// The nearest of `spots` along the raster (straight without one): the spot, the way and
+/// its length.
+fn nearest_spot(
+    nav: Option<&NavMap>,
+    here: Point2<f64>,
+    spots: &[Point2<f64>],
+) -> Option<(Point2<f64>, Vec<Point2<f64>>, f64)> {
+    let Some(nav) = nav else {
+        let (spot, d) = spots
+            .iter()
+            .map(|p| (*p, (p - here).norm()))
+            .min_by(|a, b| a.1.total_cmp(&b.1))?;
+        return Some((spot, vec![spot], d));
+    };
+    let farthest_m = spots.iter().map(|p| (p - here).norm()).fold(0.0, f64::max);
+    let route = nav.nearest(here, spots, MAX_DETOUR_FACTOR * farthest_m + 20.0)?;
+    Some((spots[route.goal], route.waypoints, route.length_m))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::observation::{OdometryPose, SonarReading};
+    use crate::search::pieces::Pieces;
+    use crate::search::pieces::testkit::{context, core, fallback_of, pieces, v};
+
+    /// A robot at `(x, 0)` whose 16 transducers see 3 m of free space all round.
+    fn open_ring(tick: u64, x_m: f64) -> Observation {
+        Observation {
+            tick,
+            tick_s: 0.1,
+            odometry: OdometryPose {
+                x_m,
+                y_m: 0.0,
+                heading_rad: 0.0,
+            },
+            sonar: (0..16)
+                .map(|k| SonarReading {
+                    bearing_rad: std::f64::consts::TAU * f64::from(k) / 16.0,
+                    range_m: 3.0,
+                })
+                .collect(),
+            neighbours: Vec::new(),
+            targets: Vec::new(),
+        }
+    }
+
+    fn piece(mission: MissionKind) -> FillHoles {
+        let context = context(mission);
+        FillHoles {
+            sight: SightMap::default(),
+            echoes: Echoes::default(),
+            covered_m: context.sensing_range_m - COVER_SLACK_M,
+            radius_m: context.radius_m,
+            margin_m: free_margin_m(context.radius_m),
+            sonar_max_m: context.sonar_max_range_m,
+            mission,
+            last_view: None,
+            spent: BTreeSet::new(),
+            nothing_at: RefCell::new(None),
+        }
+    }
+
+    #[test]
+    fn a_hole_seen_from_afar_gets_a_trip_to_a_place_from_which_it_is_within_r_s() {
+        let core = core(MissionKind::Explore);
+        let mut holes = piece(MissionKind::Explore);
+        holes.on_sensed(&core, &open_ring(1, 0.0));
+        let others = pieces(&["raster-planning"]);
+        let found = fallback_of(&holes, &core, &others, Point2::origin()).expect("a trip");
+        let spot = found.plan.spot.expect("to a spot, not a vertex");
+        assert_eq!(found.errand, Some(None));
+        assert!(!holes.errand_claims(Errand { by: 0, about: None }));
+        assert!(holes.spot_wanted(&core, spot));
+        assert!(
+            !holes
+                .sight
+                .holes_near(spot, holes.covered_m - CELL_M)
+                .is_empty(),
+            "a hole within reach of {spot:?}"
+        );
+        assert_eq!(found.plan.path.last(), Some(&spot));
+    }
+
+    #[test]
+    fn what_a_neighbour_covered_is_no_hole() {
+        let core = core(MissionKind::Explore);
+        let mut mine = piece(MissionKind::Explore);
+        mine.on_sensed(&core, &open_ring(1, 0.0));
+        // A neighbour on the same naming stood 2 m east and 2 m west.
+        let mut other = piece(MissionKind::Explore);
+        let mut told = Vec::new();
+        for (tick, x_m) in [(1, 2.0), (2, -2.0), (3, 0.0), (4, 0.0)] {
+            let mut obs = open_ring(tick, x_m);
+            obs.odometry.heading_rad = 0.2 * tick as f64;
+            other.on_sensed(&core, &obs);
+            other.outgoing(&core, core.params.delta_ticks - 1, &mut told);
+        }
+        assert!(!told.is_empty() && told.iter().all(|m| matches!(m, Message::Covered { .. })));
+        let before = mine.sight.holes().len();
+        for message in &told {
+            mine.on_message(&core, 2, message, 5);
+        }
+        let after = mine.sight.holes().len();
+        // Its two discs of r_s: about 7 m² of the 30 m² ring this robot saw beyond r_s.
+        assert!(
+            after * 5 < before * 4,
+            "{before} holes, {after} after the neighbour's cover"
+        );
+        let hole_free = Point2::new(2.1, 0.1);
+        assert!(mine.sight.covered(hole_free));
+    }
+
+    #[test]
+    fn holes_next_to_a_vertex_still_to_visit_are_left_to_that_visit() {
+        let mut core = core(MissionKind::Explore);
+        let mut holes = piece(MissionKind::Explore);
+        holes.on_sensed(&core, &open_ring(1, 0.0));
+        let all = holes.open_holes(&core, 10).len();
+        core.map.insert_detected(v(1, 0));
+        let left = holes.open_holes(&core, 10);
+        assert!(left.len() < all);
+        let vertex = core.grid.point(v(1, 0));
+        assert!(
+            left.iter()
+                .all(|c| (centre(*c) - vertex).norm() > holes.covered_m),
+            "no hole within r_s of the unvisited vertex"
+        );
+    }
+
+    #[test]
+    fn a_trip_that_ended_gives_up_the_holes_in_plain_sight_and_its_place() {
+        let core = core(MissionKind::Explore);
+        let mut holes = piece(MissionKind::Explore);
+        holes.on_sensed(&core, &open_ring(1, 0.0));
+        let none = Pieces::default();
+        let spot = fallback_of(&holes, &core, &none, Point2::origin())
+            .and_then(|f| f.plan.spot)
+            .expect("a spot");
+        holes.spot_ended(&core, spot, false);
+        assert!(!holes.spot_wanted(&core, spot), "given up");
+        let next = fallback_of(&holes, &core, &none, Point2::origin()).and_then(|f| f.plan.spot);
+        assert_ne!(next, Some(spot), "a place is tried once");
+    }
+
+    #[test]
+    fn patrol_fills_no_holes() {
+        let core = core(MissionKind::Patrol);
+        let mut holes = piece(MissionKind::Patrol);
+        holes.on_sensed(&core, &open_ring(1, 0.0));
+        assert!(holes.sight.holes().is_empty());
+        let none = Pieces::default();
+        assert!(fallback_of(&holes, &core, &none, Point2::origin()).is_none());
+    }
+
+    #[test]
+    fn covered_points_survive_the_trip_through_the_lattice() {
+        let grid = Grid::new(Point2::new(0.3, -1.2), 0.7, 2.0);
+        let p = Point2::new(3.17, 4.05);
+        let back = from_lattice(&grid, to_lattice(&grid, p));
+        assert!(
+            (back - p).norm() < 2.0 / f64::from(COVER_SUBDIVISION),
+            "{back:?}"
+        );
+    }
+}
