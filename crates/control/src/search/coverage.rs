@@ -126,7 +126,7 @@ impl SightMap {
                 }
                 let mut flags = SEEN;
                 if rho <= covered_m + CELL_M {
-                    flags |= view.quarters_within(d, covered_m);
+                    flags |= View::quarters_within(d, covered_m);
                 }
                 self.mark_own((x, y), flags);
             }
@@ -179,10 +179,19 @@ impl SightMap {
 
     /// Every hole, in cell order.
     pub fn holes(&self) -> Vec<Cell> {
+        self.cells_where(is_hole)
+    }
+
+    /// Every cell the own views covered, in cell order.
+    pub fn own_covered_cells(&self) -> Vec<Cell> {
+        self.cells_where(|flags| flags & OWN != 0)
+    }
+
+    fn cells_where(&self, keep: impl Fn(u8) -> bool) -> Vec<Cell> {
         let mut found = Vec::new();
         for (key, chunk) in &self.chunks {
             for (k, flags) in chunk.iter().enumerate() {
-                if is_hole(*flags) {
+                if keep(*flags) {
                     let k = k as i32;
                     found.push((key.0 * CHUNK + k % CHUNK, key.1 * CHUNK + k / CHUNK));
                 }
@@ -277,17 +286,15 @@ impl View {
         Some(View { rays, max_reach_m })
     }
 
-    /// The quarter bits of the cell at `d` from the centre whose quarter centres lie in
-    /// the view and within `covered_m`.
-    fn quarters_within(&self, d: Vector2<f64>, covered_m: f64) -> u8 {
+    /// The quarter bits of the cell (whose centre is in view) at `d` from the centre
+    /// whose quarter centres lie within `covered_m`. Sight is judged at the cell's centre
+    /// only: a cell on a wall has quarters beyond it, which no robot can ever see and which
+    /// hold no free space, and would stay a hole for ever.
+    fn quarters_within(d: Vector2<f64>, covered_m: f64) -> u8 {
         QUARTERS
             .iter()
             .zip(QUARTER_OFFSETS_M)
-            .filter(|(_, (ox, oy))| {
-                let q = d + Vector2::new(*ox, *oy);
-                let rho = q.norm();
-                rho <= covered_m && rho <= self.boundary_m(q.y.atan2(q.x)) - INSIDE_M
-            })
+            .filter(|(_, (ox, oy))| (d + Vector2::new(*ox, *oy)).norm() <= covered_m)
             .fold(0, |bits, (bit, _)| bits | bit)
     }
 

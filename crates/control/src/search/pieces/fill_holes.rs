@@ -51,6 +51,8 @@ pub struct FillHoles {
     sonar_max_m: f64,
     mission: MissionKind,
     last_view: Option<(Point2<f64>, f64)>,
+    /// Own covered cells still to repeat in this round of gossip (the last first).
+    gossip: Vec<Cell>,
     /// Viewpoints already driven to (or tried): never proposed again.
     spent: BTreeSet<Cell>,
     /// The versions (sight, raster, map) and the robot's cell at which no hole was within
@@ -69,6 +71,7 @@ pub fn make(context: &ControllerContext) -> Box<dyn Piece> {
         mission: context.mission,
         last_view: None,
         spent: BTreeSet::new(),
+        gossip: Vec::new(),
         nothing_at: RefCell::new(None),
     })
 }
@@ -179,6 +182,16 @@ impl FillHoles {
     }
 }
 
+fn covered_message(core: &Core, cells: &[Cell]) -> Message {
+    Message::Covered {
+        anchor: core.anchor,
+        points: cells
+            .iter()
+            .map(|c| to_lattice(&core.grid, centre(*c)))
+            .collect(),
+    }
+}
+
 /// A point of the robot's odometry frame as a point of the subdivided lattice.
 fn to_lattice(grid: &Grid, p: Point2<f64>) -> VertexIndex {
     let (u, v) = grid.lattice_coords(p);
@@ -227,23 +240,27 @@ impl Piece for FillHoles {
         }
     }
 
-    /// What the own views covered, on the team's lattice, every map delta.
+    /// What the own views covered, on the team's lattice, every map delta; and one packet
+    /// of everything they ever covered, round after round (the anti-entropy of the map: a
+    /// robot that was out of range when a cell was covered hears of it later). What others
+    /// covered is not passed on: each hop moves a cell to the receiver's raster, and cells
+    /// relayed back and forth would creep over the holes.
     fn outgoing(&mut self, core: &Core, tick: u64, out: &mut Vec<Message>) {
         let due = (tick + u64::from(core.id)).is_multiple_of(core.params.delta_ticks.max(1));
-        if !self.active() || !due {
+        if !self.active() || !due || core.phase == Phase::Consensus {
             return;
         }
-        let told: Vec<VertexIndex> = self
-            .sight
-            .take_untold()
-            .into_iter()
-            .map(|c| to_lattice(&core.grid, centre(c)))
-            .collect();
+        let told = self.sight.take_untold();
         for part in told.chunks(POINTS_PER_PACKET) {
-            out.push(Message::Covered {
-                anchor: core.anchor,
-                points: part.to_vec(),
-            });
+            out.push(covered_message(core, part));
+        }
+        if self.gossip.is_empty() {
+            self.gossip = self.sight.own_covered_cells();
+        }
+        let keep = self.gossip.len().saturating_sub(POINTS_PER_PACKET);
+        let part = self.gossip.split_off(keep);
+        if !part.is_empty() {
+            out.push(covered_message(core, &part));
         }
     }
 
@@ -368,6 +385,7 @@ mod tests {
             mission,
             last_view: None,
             spent: BTreeSet::new(),
+            gossip: Vec::new(),
             nothing_at: RefCell::new(None),
         }
     }
@@ -420,6 +438,36 @@ mod tests {
         );
         let hole_free = Point2::new(2.1, 0.1);
         assert!(mine.sight.covered(hole_free));
+    }
+
+    #[test]
+    fn a_robot_out_of_range_at_first_hears_the_own_cover_again_later() {
+        let core = core(MissionKind::Explore);
+        let mut other = piece(MissionKind::Explore);
+        other.on_sensed(&core, &open_ring(1, 0.0));
+        let due = core.params.delta_ticks - 1;
+        let mut first = Vec::new();
+        other.outgoing(&core, due, &mut first);
+        let mut heard = piece(MissionKind::Explore);
+        heard.on_sensed(&core, &open_ring(1, 2.0));
+        let p = Point2::new(0.1, 0.1);
+        assert!(heard.sight.seen(p) && !heard.sight.covered(p));
+        // The first packets were lost; later rounds repeat everything the views covered.
+        for round in 1..=200 {
+            let mut later = Vec::new();
+            other.outgoing(&core, due + round * core.params.delta_ticks, &mut later);
+            for message in &later {
+                heard.on_message(&core, 2, message, 5);
+            }
+        }
+        assert!(heard.sight.covered(p));
+        let mut relayed = Vec::new();
+        heard.outgoing(&core, due, &mut relayed);
+        let relays_p = relayed.iter().any(|m| match m {
+            Message::Covered { points, .. } => points.contains(&to_lattice(&core.grid, p)),
+            _ => false,
+        });
+        assert!(!relays_p, "what others covered is not passed on");
     }
 
     #[test]
