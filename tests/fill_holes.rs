@@ -46,7 +46,10 @@ fn filling_the_holes_senses_the_corridor_no_vertex_reaches() {
     for seed in 1..=3 {
         let (with, ended) = area_coverage(seed, &[]);
         assert!(with >= 0.999, "seed {seed}: {with} with fill-holes");
-        assert!(ended, "seed {seed}: the search with fill-holes did not end by itself");
+        assert!(
+            ended,
+            "seed {seed}: the search with fill-holes did not end by itself"
+        );
         let (without, _) = area_coverage(seed, &["fill-holes"]);
         assert!(without < 0.999, "seed {seed}: {without} without fill-holes");
     }
