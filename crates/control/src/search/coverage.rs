@@ -117,19 +117,49 @@ impl SightMap {
         };
         let reach_cells = (view.max_reach_m / CELL_M).ceil() as i32 + 1;
         let (cx, cy) = cell_of(centre_at);
+        let ys = (cy - reach_cells, cy + reach_cells);
+        let mut changes = Vec::new();
         for x in cx - reach_cells..=cx + reach_cells {
-            for y in cy - reach_cells..=cy + reach_cells {
-                let d = centre((x, y)) - centre_at;
-                let rho = d.norm();
-                if rho > view.max_reach_m || rho > view.boundary_m(d.y.atan2(d.x)) - INSIDE_M {
-                    continue;
-                }
-                let mut flags = SEEN;
-                if rho <= covered_m + CELL_M {
-                    flags |= View::quarters_within(d, covered_m);
-                }
-                self.mark_own((x, y), flags);
+            self.column_changes(x, ys, centre_at, &view, covered_m, &mut changes);
+        }
+        // In the order the cells were met (column by column), as the untold cells are sent.
+        for (c, flags) in changes {
+            self.mark_own(c, flags);
+        }
+    }
+
+    /// The flags one view adds to the cells of column `x` from `ys.0` to `ys.1`. A cell
+    /// that already holds every flag the view could give it is skipped before its boundary
+    /// is computed: once an area is searched, most of a view is such cells.
+    fn column_changes(
+        &self,
+        x: i32,
+        ys: (i32, i32),
+        centre_at: Point2<f64>,
+        view: &View,
+        covered_m: f64,
+        changes: &mut Vec<(Cell, u8)>,
+    ) {
+        let mut chunk: Option<(Cell, Option<&[u8]>)> = None;
+        for y in ys.0..=ys.1 {
+            let d = centre((x, y)) - centre_at;
+            let rho = d.norm();
+            if rho > view.max_reach_m {
+                continue;
             }
+            let key = (x.div_euclid(CHUNK), y.div_euclid(CHUNK));
+            if chunk.is_none_or(|(k, _)| k != key) {
+                chunk = Some((key, self.chunks.get(&key).map(|c| &c[..])));
+            }
+            let before = chunk.and_then(|(_, c)| c).map_or(0, |c| c[index((x, y))]);
+            let mut flags = SEEN;
+            if rho <= covered_m + CELL_M {
+                flags |= View::quarters_within(d, covered_m);
+            }
+            if before & flags == flags || rho > view.boundary_m(d.y.atan2(d.x)) - INSIDE_M {
+                continue;
+            }
+            changes.push(((x, y), flags));
         }
     }
 
@@ -216,6 +246,8 @@ const ECHO_CELL_M: f64 = 0.1;
 #[derive(Debug, Clone, Default)]
 pub struct Echoes {
     cells: std::collections::BTreeSet<Cell>,
+    /// Counts the cells added.
+    version: u64,
 }
 
 impl Echoes {
@@ -229,10 +261,16 @@ impl Echoes {
             let (x, y) = Echoes::cell(hit);
             for dx in -1..=1 {
                 for dy in -1..=1 {
-                    self.cells.insert((x + dx, y + dy));
+                    if self.cells.insert((x + dx, y + dy)) {
+                        self.version += 1;
+                    }
                 }
             }
         }
+    }
+
+    pub fn version(&self) -> u64 {
+        self.version
     }
 
     /// Whether the line from `from` to `to` passes no echo, short of its last `end_m`

@@ -15,7 +15,9 @@
 //! Planning cost (docs/benchmarks.md, "Controller cost"): each search is an A* toward the
 //! goals over a dense window of the raster (`goal_bound`), which finds exactly the ways
 //! the Dijkstra search it replaced found (`same_as_dijkstra` checks it), and a search that
-//! found no goal is not repeated while nothing it depends on changed (`unreachable_memo`).
+//! found no goal is not repeated while nothing it depends on changed (`unreachable_memo`);
+//! asked again toward the same goals, a search first floods from the goals, which finds a
+//! walled-off pocket in a few cells (`Search::goals_walled_in`).
 
 use std::cell::RefCell;
 use std::collections::BTreeMap;
@@ -277,17 +279,20 @@ impl NavMap {
         rank: impl Fn(usize) -> u32,
     ) -> Option<Route> {
         let query = self.query(start, goals, max_length_m);
-        if self.unreachable.borrow().knows(&query) {
+        if self.known_unreachable(&query) {
             return None;
         }
         let key = RouteKey::new(self.version, start, goals, max_length_m, slack_m, &rank);
         if let Some(route) = self.last_route.borrow().get(&key) {
             return Some(route);
         }
-        let mut search = Search::new(self, start, goals, max_length_m);
+        let mut search = self.search(start, goals, max_length_m, &query);
         let reached = search.run(max_length_m, Some(slack_m));
         if reached.is_empty() {
-            self.unreachable.borrow_mut().remember(query);
+            self.unreachable
+                .borrow_mut()
+                .remember(query, search.walls_only, search.flags);
+            return None;
         }
         let &(goal, end) = reached
             .iter()
@@ -306,13 +311,16 @@ impl NavMap {
     ) -> Vec<bool> {
         let mut reached = vec![false; goals.len()];
         let query = self.query(start, goals, max_length_m);
-        if self.unreachable.borrow().knows(&query) {
+        if self.known_unreachable(&query) {
             return reached;
         }
-        let mut search = Search::new(self, start, goals, max_length_m);
+        let mut search = self.search(start, goals, max_length_m, &query);
         let found = search.run(max_length_m, None);
         if found.is_empty() {
-            self.unreachable.borrow_mut().remember(query);
+            self.unreachable
+                .borrow_mut()
+                .remember(query, search.walls_only, search.flags);
+            return reached;
         }
         for (goal, _) in found {
             reached[goal] = true;
@@ -327,7 +335,32 @@ impl NavMap {
             start: cell_of(start),
             goals: goals.iter().map(|g| cell_of(*g)).collect(),
             max_length_m,
+            window: window(self.bounds, cell_of(start), goals, max_length_m),
         }
+    }
+
+    /// A search for `query`; it floods from the goals first when the last search that
+    /// failed had the same goals (a vertex seen through a wall, asked for again and
+    /// again), and only then: elsewhere the flood would mostly be spent in vain.
+    fn search(
+        &self,
+        start: Point2<f64>,
+        goals: &[Point2<f64>],
+        max_length_m: f64,
+        query: &Query,
+    ) -> Search {
+        let mut search = Search::new(self, start, goals, max_length_m);
+        search.flood_first = self.unreachable.borrow().failed_toward(&query.goals);
+        search
+    }
+
+    fn known_unreachable(&self, query: &Query) -> bool {
+        let s = query.start;
+        let escape = escape_cells(self.inflate_m);
+        self.unreachable.borrow().knows(query, || {
+            (-escape..=escape)
+                .all(|dy| (-escape..=escape).all(|dx| !self.blocked_cell((s.0 + dx, s.1 + dy))))
+        })
     }
 }
 
@@ -363,12 +396,22 @@ fn window(
     )
 }
 
+/// How many cells around its start a search opens each way (see [`Search::new`]).
+fn escape_cells(inflate_m: f64) -> i32 {
+    (inflate_m / CELL_M).ceil() as i32 + 1
+}
+
 /// A window cell's flags: blocked (the border around the window is too).
 const BLOCKED: u8 = 1;
 /// Popped by the search, with its final cost.
 const CLOSED: u8 = 2;
 /// Some goal lies in the cell (`Search::goal_at` says which).
 const GOAL: u8 = 4;
+/// Reached from a goal by [`Search::goals_walled_in`].
+const FLOODED: u8 = 8;
+/// Most cells [`Search::goals_walled_in`] floods before it gives up: a pocket around a
+/// vertex seen through a wall is a few dozen.
+const FLOOD_LIMIT: usize = 4096;
 
 /// A raster move as steps of a window index (see [`Search::moves`]).
 struct Move {
@@ -395,6 +438,11 @@ struct Search {
     start_point: Point2<f64>,
     /// Goal indices by window cell.
     goal_at: BTreeMap<usize, Vec<usize>>,
+    /// After [`Search::run`]: no cell was left out for the length bound, so walls alone
+    /// ended the search.
+    walls_only: bool,
+    /// Whether [`Search::run`] tries [`Search::goals_walled_in`] first.
+    flood_first: bool,
 }
 
 impl Search {
@@ -415,12 +463,14 @@ impl Search {
             start: 0,
             start_point: start,
             goal_at: BTreeMap::new(),
+            walls_only: false,
+            flood_first: false,
         };
         search.start = search.index(s.0 - lo.0, s.1 - lo.1);
         // A robot may stand closer to a wall than the inflation (pushed by another robot,
         // or a corner): the blocked cells right around it are passable so that it can
         // leave.
-        let escape = (nav.inflate_m / CELL_M).ceil() as i32 + 1;
+        let escape = escape_cells(nav.inflate_m);
         for dy in -escape..=escape {
             for dx in -escape..=escape {
                 search.open(s.0 + dx - lo.0, s.1 + dy - lo.1);
@@ -500,13 +550,18 @@ impl Search {
         if self.bound.is_empty() {
             return reached;
         }
+        if self.flood_first && self.goals_walled_in() {
+            return reached;
+        }
         let moves = self.moves();
         let mut queue = BucketQueue::unordered(2 * DIAGONAL);
         self.cost[self.start] = 0;
         let (sx, sy) = self.xy(self.start);
         queue.push(self.bound.at(sx, sy), self.start as u32);
+        let mut left_out = false;
         while let Some((f, k)) = queue.pop() {
             if f > max_cost {
+                left_out = true;
                 break;
             }
             let k = k as usize;
@@ -540,10 +595,46 @@ impl Search {
                 if nf <= max_cost {
                     self.cost[nk] = nc;
                     queue.push(nf, nk as u32);
+                } else {
+                    left_out = true;
                 }
             }
         }
+        self.walls_only = !left_out;
         reached
+    }
+
+    /// Whether the goals lie in a region of at most [`FLOOD_LIMIT`] cells that the start
+    /// is not in: then no way to them exists at any length. The A* search would explore
+    /// everything reachable from the start to find that out, the whole floor, again at
+    /// every choice while a vertex seen through a wall stays wanted; flooding from the
+    /// goals finds it out in a few cells. A move is allowed back exactly when it is
+    /// allowed forth (the same two cells beside a diagonal), so the regions are the same.
+    fn goals_walled_in(&mut self) -> bool {
+        let moves = self.moves();
+        let mut stack: Vec<usize> = self.goal_at.keys().copied().collect();
+        for &k in &stack {
+            self.flags[k] |= FLOODED;
+        }
+        let mut flooded = 0;
+        while let Some(k) = stack.pop() {
+            flooded += 1;
+            if k == self.start || flooded > FLOOD_LIMIT {
+                return false;
+            }
+            for m in &moves {
+                let nk = k.wrapping_add_signed(m.step);
+                if self.flags[nk] & (BLOCKED | FLOODED) != 0
+                    || self.flags[k.wrapping_add_signed(m.beside[0])] & BLOCKED != 0
+                    || self.flags[k.wrapping_add_signed(m.beside[1])] & BLOCKED != 0
+                {
+                    continue;
+                }
+                self.flags[nk] |= FLOODED;
+                stack.push(nk);
+            }
+        }
+        true
     }
 
     /// The window cells from the start to `end`, start first: from each cell back to the

@@ -89,6 +89,21 @@ fn reference_nearest_by(
     Some(search.route(goals, goal, &chain, found.cost[end]))
 }
 
+/// `NavMap::reachable` on the Dijkstra search.
+fn reference_reachable(
+    nav: &NavMap,
+    start: Point2<f64>,
+    goals: &[Point2<f64>],
+    max_length_m: f64,
+) -> Vec<bool> {
+    let search = Search::new(nav, start, goals, max_length_m);
+    let mut reached = vec![false; goals.len()];
+    for (g, _) in dijkstra(&search, max_length_m, None).reached {
+        reached[g] = true;
+    }
+    reached
+}
+
 /// A raster of random walls (straight runs of hits, some with gaps) and blobs in a
 /// 30 × 20 m area.
 fn random_raster(rng: &mut Pcg64) -> NavMap {
@@ -148,17 +163,76 @@ fn a_star_finds_the_same_routes_as_dijkstra_on_random_rasters() {
                 "seed {seed}, case {case}"
             );
             compared += usize::from(expected.is_some());
-            let search = Search::new(&nav, start, &goals, max_m);
-            let mut reached = vec![false; goals.len()];
-            for (g, _) in dijkstra(&search, max_m, None).reached {
-                reached[g] = true;
-            }
             assert_eq!(
                 nav.reachable(start, &goals, max_m),
-                reached,
+                reference_reachable(&nav, start, &goals, max_m),
                 "seed {seed}, case {case}"
             );
         }
     }
     assert!(compared > 150, "too few reachable single goals: {compared}");
+}
+
+/// A closed room of walls, `w` × `h` m from `corner`, stamped on `nav`.
+fn closed_room(nav: &mut NavMap, corner: Point2<f64>, w: f64, h: f64) {
+    let corners = [(0.0, 0.0), (w, 0.0), (w, h), (0.0, h), (0.0, 0.0)];
+    for pair in corners.windows(2) {
+        let (a, b) = (
+            corner + nalgebra::Vector2::new(pair[0].0, pair[0].1),
+            corner + nalgebra::Vector2::new(pair[1].0, pair[1].1),
+        );
+        let steps = ((b - a).norm() / 0.05).ceil() as usize;
+        for i in 0..=steps {
+            nav.stamp(a + (b - a) * (i as f64 / steps as f64), 1);
+        }
+    }
+}
+
+/// Searches from inside a closed room toward goals outside it fail, and after the first,
+/// the memo of the walled-off region answers some of them; every answer, and every
+/// search from outside the room, still agrees with Dijkstra.
+#[test]
+fn searches_after_a_failed_one_agree_with_dijkstra() {
+    let mut known = 0;
+    for seed in 1..=30 {
+        let mut rng = Pcg64::seed_from_u64(seed);
+        let mut nav = random_raster(&mut rng);
+        let corner = Point2::new(rng.random_range(2.0..15.0), rng.random_range(2.0..8.0));
+        let (w, h) = (rng.random_range(3.0..10.0), rng.random_range(3.0..8.0));
+        closed_room(&mut nav, corner, w, h);
+        let goals: Vec<Point2<f64>> = (0..rng.random_range(1..4))
+            .map(|_| random_point(&mut rng))
+            .collect();
+        let max_m = 300.0;
+        for case in 0..30 {
+            let start = if rng.random_bool(0.8) {
+                corner + nalgebra::Vector2::new(rng.random_range(0.0..w), rng.random_range(0.0..h))
+            } else {
+                random_point(&mut rng)
+            };
+            known += usize::from(nav.known_unreachable(&nav.query(start, &goals, max_m)));
+            assert_eq!(
+                nav.reachable(start, &goals, max_m),
+                reference_reachable(&nav, start, &goals, max_m),
+                "seed {seed}, case {case}"
+            );
+        }
+    }
+    assert!(known > 30, "the memo answered only {known} times");
+}
+
+/// A goal in a closed room, asked for from outside (no way) and again (the search floods
+/// from the goal first, as the last failed search had the same goal), then from inside
+/// the room: found there, on Dijkstra's way.
+#[test]
+fn a_goal_walled_off_from_outside_is_found_from_inside_its_room() {
+    let mut nav = NavMap::new(0.3);
+    closed_room(&mut nav, Point2::new(10.0, 10.0), 3.0, 3.0);
+    let goal = [Point2::new(11.5, 11.5)];
+    for start in [(5.0, 5.0), (4.0, 6.0), (10.9, 12.1)] {
+        let start = Point2::new(start.0, start.1);
+        let expected = reference_nearest_by(&nav, start, &goal, 60.0, 0.0, |_| 0);
+        assert_eq!(nav.nearest(start, &goal, 60.0), expected, "from {start}");
+    }
+    assert!(nav.nearest(Point2::new(10.9, 12.1), &goal, 60.0).is_some());
 }

@@ -6,35 +6,90 @@
 //! any goal is reachable depends only on the raster's blocked cells and bounds, the start
 //! cell, the goal cells and the length bound, and a shorter bound reaches a subset: so the
 //! answer is known again while those are the same and the bound is not longer.
+//!
+//! A robot that drives about (to the holes, say) asks from a new cell each time. When the
+//! failed search was stopped by walls alone (no cell was left out for the length bound),
+//! it popped the whole region its start lies in, and no goal was in it. A search from any
+//! cell of that region, over the same window of the same raster toward the same goals,
+//! finds none either, provided nothing around the new start needs opening: the cells a
+//! search opens around its start are the one way its passable cells can differ, and
+//! without them they are a subset of the old search's.
+
+use super::{CLOSED, Cell};
 
 /// The inputs of the last search that reached no goal.
 #[derive(Debug, Clone, Default)]
 pub struct UnreachableMemo {
     last: Option<Query>,
+    region: Option<Region>,
 }
 
-/// What decides whether a search reaches a goal (cells, the raster's version, metres).
+/// What decides whether a search reaches a goal (cells, the raster's version, metres),
+/// and the window searched.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Query {
     pub version: u64,
-    pub start: (i32, i32),
-    pub goals: Vec<(i32, i32)>,
+    pub start: Cell,
+    pub goals: Vec<Cell>,
     pub max_length_m: f64,
+    pub window: (Cell, Cell),
+}
+
+/// A failed search that walls alone stopped: its query and its window's flags (the
+/// cells it popped are [`CLOSED`]), indexed as the search indexes them.
+#[derive(Debug, Clone)]
+struct Region {
+    query: Query,
+    flags: Vec<u8>,
+}
+
+impl Region {
+    /// Whether the search popped window cell `c`.
+    fn popped(&self, c: Cell) -> bool {
+        let (lo, hi) = self.query.window;
+        let inside = (lo.0..=hi.0).contains(&c.0) && (lo.1..=hi.1).contains(&c.1);
+        let stride = hi.0 - lo.0 + 3;
+        inside
+            && self
+                .flags
+                .get(((c.1 - lo.1 + 1) * stride + c.0 - lo.0 + 1) as usize)
+                .is_some_and(|f| f & CLOSED != 0)
+    }
 }
 
 impl UnreachableMemo {
-    /// Whether a search for `query` is known to reach no goal.
-    pub fn knows(&self, query: &Query) -> bool {
-        self.last.as_ref().is_some_and(|last| {
+    /// Whether a search for `query` is known to reach no goal; `start_clear` says whether
+    /// no blocked cell lies where a search from `query.start` would open the raster.
+    pub fn knows(&self, query: &Query, start_clear: impl FnOnce() -> bool) -> bool {
+        let same_start = self.last.as_ref().is_some_and(|last| {
             last.version == query.version
                 && last.start == query.start
                 && last.goals == query.goals
                 && query.max_length_m <= last.max_length_m
-        })
+        });
+        same_start
+            || self.region.as_ref().is_some_and(|region| {
+                let old = &region.query;
+                old.version == query.version
+                    && old.window == query.window
+                    && old.goals == query.goals
+                    && region.popped(query.start)
+                    && start_clear()
+            })
     }
 
-    /// A search for `query` reached no goal.
-    pub fn remember(&mut self, query: Query) {
+    /// Whether the last search that reached no goal was toward `goals` (cells).
+    pub fn failed_toward(&self, goals: &[Cell]) -> bool {
+        self.last.as_ref().is_some_and(|last| last.goals == goals)
+    }
+
+    /// A search for `query` reached no goal; `walls_only` when no cell was left out for
+    /// the length bound, with the search's window `flags`.
+    pub fn remember(&mut self, query: Query, walls_only: bool, flags: Vec<u8>) {
+        self.region = walls_only.then(|| Region {
+            query: query.clone(),
+            flags,
+        });
         self.last = Some(query);
     }
 }

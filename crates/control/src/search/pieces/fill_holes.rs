@@ -6,7 +6,7 @@
 //! have nothing left, drives to the nearest place from which a hole is within r_s.
 
 use std::cell::RefCell;
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 
 use nalgebra::Point2;
 use trisearch_lattice::{Grid, VertexIndex};
@@ -58,25 +58,40 @@ pub struct FillHoles {
     /// The versions (sight, raster, map) and the robot's cell at which no hole was within
     /// reach: nothing to search again until one changes.
     nothing_at: RefCell<Option<(u64, u64, u64, Cell)>>,
+    viewpoints: RefCell<ViewpointMemo>,
+}
+
+/// Each hole's viewpoint, while what it depends on is the same: the raster's and the
+/// echoes' versions and the spent places (they only grow: their count). A re-plan every
+/// two seconds asks for them all again, mostly on the same raster.
+#[derive(Debug, Default)]
+struct ViewpointMemo {
+    key: Option<(u64, u64, usize)>,
+    by_hole: BTreeMap<Cell, Option<Point2<f64>>>,
 }
 
 pub fn make(context: &ControllerContext) -> Box<dyn Piece> {
-    Box::new(FillHoles {
-        sight: SightMap::default(),
-        echoes: Echoes::default(),
-        covered_m: (context.sensing_range_m - COVER_SLACK_M).max(0.0),
-        radius_m: context.radius_m,
-        margin_m: free_margin_m(context.radius_m),
-        sonar_max_m: context.sonar_max_range_m,
-        mission: context.mission,
-        last_view: None,
-        spent: BTreeSet::new(),
-        gossip: Vec::new(),
-        nothing_at: RefCell::new(None),
-    })
+    Box::new(FillHoles::new(context))
 }
 
 impl FillHoles {
+    pub fn new(context: &ControllerContext) -> FillHoles {
+        FillHoles {
+            sight: SightMap::default(),
+            echoes: Echoes::default(),
+            covered_m: (context.sensing_range_m - COVER_SLACK_M).max(0.0),
+            radius_m: context.radius_m,
+            margin_m: free_margin_m(context.radius_m),
+            sonar_max_m: context.sonar_max_range_m,
+            mission: context.mission,
+            last_view: None,
+            spent: BTreeSet::new(),
+            gossip: Vec::new(),
+            nothing_at: RefCell::new(None),
+            viewpoints: RefCell::new(ViewpointMemo::default()),
+        }
+    }
+
     fn active(&self) -> bool {
         self.mission != MissionKind::Patrol
     }
@@ -157,6 +172,33 @@ impl FillHoles {
                 })
             })
             .find(|p| fits(*p) && unspent(*p) && self.echoes.clear(*p, hole, SIGHT_END_M))
+    }
+
+    /// The viewpoints of `holes`, each place once, in the holes' order.
+    fn viewpoints_of(&self, nav: Option<&NavMap>, holes: &[Cell]) -> Vec<Point2<f64>> {
+        let key = (
+            nav.map_or(0, NavMap::version),
+            self.echoes.version(),
+            self.spent.len(),
+        );
+        let mut memo = self.viewpoints.borrow_mut();
+        if memo.key != Some(key) {
+            *memo = ViewpointMemo {
+                key: Some(key),
+                by_hole: BTreeMap::new(),
+            };
+        }
+        let mut seen = BTreeSet::new();
+        holes
+            .iter()
+            .filter_map(|c| {
+                *memo
+                    .by_hole
+                    .entry(*c)
+                    .or_insert_with(|| self.viewpoint(nav, centre(*c)))
+            })
+            .filter(|p| seen.insert(cell_of(*p)))
+            .collect()
     }
 
     /// Whether the robot can stand at `p` with the margin of a vertex to the walls (the
@@ -273,13 +315,7 @@ impl Piece for FillHoles {
             return None;
         }
         let nav = ctx.pieces.raster();
-        let mut seen = BTreeSet::new();
-        let spots: Vec<Point2<f64>> = self
-            .open_holes(ctx.core, ctx.tick)
-            .into_iter()
-            .filter_map(|c| self.viewpoint(nav, centre(c)))
-            .filter(|p| seen.insert(cell_of(*p)))
-            .collect();
+        let spots = self.viewpoints_of(nav, &self.open_holes(ctx.core, ctx.tick));
         let found = nearest_spot(nav, ctx.here, &spots);
         if found.is_none() {
             *self.nothing_at.borrow_mut() = Some(versions);
@@ -374,20 +410,7 @@ mod tests {
     }
 
     fn piece(mission: MissionKind) -> FillHoles {
-        let context = context(mission);
-        FillHoles {
-            sight: SightMap::default(),
-            echoes: Echoes::default(),
-            covered_m: context.sensing_range_m - COVER_SLACK_M,
-            radius_m: context.radius_m,
-            margin_m: free_margin_m(context.radius_m),
-            sonar_max_m: context.sonar_max_range_m,
-            mission,
-            last_view: None,
-            spent: BTreeSet::new(),
-            gossip: Vec::new(),
-            nothing_at: RefCell::new(None),
-        }
+        FillHoles::new(&context(mission))
     }
 
     #[test]
