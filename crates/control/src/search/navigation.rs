@@ -438,8 +438,8 @@ struct Search {
     start_point: Point2<f64>,
     /// Goal indices by window cell.
     goal_at: BTreeMap<usize, Vec<usize>>,
-    /// After [`Search::run`]: no cell was left out for the length bound, so walls alone
-    /// ended the search.
+    /// After [`Search::run`]: the A* search ran and left no cell out for the length
+    /// bound, so walls alone ended it and it popped its start's whole region.
     walls_only: bool,
     /// Whether [`Search::run`] tries [`Search::goals_walled_in`] first.
     flood_first: bool,

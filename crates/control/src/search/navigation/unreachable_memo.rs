@@ -17,7 +17,8 @@
 
 use super::{CLOSED, Cell};
 
-/// The inputs of the last search that reached no goal.
+/// The inputs of the last search that reached no goal, and the region it popped when
+/// walls alone stopped it.
 #[derive(Debug, Clone, Default)]
 pub struct UnreachableMemo {
     last: Option<Query>,
@@ -91,5 +92,81 @@ impl UnreachableMemo {
             flags,
         });
         self.last = Some(query);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A failed search over the window (0, 0)–(4, 4) from (1, 1) that popped (1, 1) and
+    /// (2, 1), walls alone having stopped it.
+    fn memo() -> (UnreachableMemo, Query) {
+        let query = Query {
+            version: 7,
+            start: (1, 1),
+            goals: vec![(4, 4)],
+            max_length_m: 10.0,
+            window: ((0, 0), (4, 4)),
+        };
+        let stride = 4 + 3;
+        let mut flags = vec![0u8; (stride * stride) as usize];
+        for c in [(1, 1), (2, 1)] {
+            flags[((c.1 + 1) * stride + c.0 + 1) as usize] |= CLOSED;
+        }
+        let mut memo = UnreachableMemo::default();
+        memo.remember(query.clone(), true, flags);
+        (memo, query)
+    }
+
+    #[test]
+    fn the_region_answers_for_a_start_it_popped_and_nothing_else() {
+        let (memo, query) = memo();
+        let from = |start: Cell| Query {
+            start,
+            ..query.clone()
+        };
+        assert!(memo.knows(&from((2, 1)), || true));
+        // Not popped; something to open around the start; another window, raster or goal.
+        assert!(!memo.knows(&from((3, 1)), || true));
+        assert!(!memo.knows(&from((2, 1)), || false));
+        let moved = Query {
+            window: ((0, 0), (5, 4)),
+            ..from((2, 1))
+        };
+        assert!(!memo.knows(&moved, || true));
+        let changed = Query {
+            version: 8,
+            ..from((2, 1))
+        };
+        assert!(!memo.knows(&changed, || true));
+        let other_goal = Query {
+            goals: vec![(4, 3)],
+            ..from((2, 1))
+        };
+        assert!(!memo.knows(&other_goal, || true));
+    }
+
+    #[test]
+    fn a_search_the_length_bound_cut_short_answers_for_its_own_start_only() {
+        let (mut memo, query) = memo();
+        let flags = memo.region.take().map(|r| r.flags).unwrap_or_default();
+        memo.remember(query.clone(), false, flags);
+        assert!(memo.knows(&query, || true));
+        let shorter = Query {
+            max_length_m: 5.0,
+            ..query.clone()
+        };
+        assert!(memo.knows(&shorter, || true));
+        let longer = Query {
+            max_length_m: 20.0,
+            ..query.clone()
+        };
+        assert!(!memo.knows(&longer, || true));
+        let elsewhere = Query {
+            start: (2, 1),
+            ..query
+        };
+        assert!(!memo.knows(&elsewhere, || true));
     }
 }
