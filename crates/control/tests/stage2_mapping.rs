@@ -1,12 +1,10 @@
 //! Stage-2 map making and completeness rules without physics: the verdicts of the sonar
-//! evidence near walls, aiming a transducer into the ring's gaps, the pending candidates,
-//! given-up retries, the finish rule and an idle robot making way.
+//! evidence near walls, aiming a transducer into the ring's gaps, given-up retries, the
+//! finish rule and an idle robot making way.
 
 use nalgebra::Point2;
 use trisearch_control::ControllerContext;
-use trisearch_control::search::mapping::{
-    EDGE_MARGIN_EXTRA_M, MAX_LOOKS, Mapper, Pending, Verdict, aim_heading,
-};
+use trisearch_control::search::mapping::{EDGE_MARGIN_EXTRA_M, Mapper, Verdict, aim_heading};
 use trisearch_control::search::planner::GoalRule;
 use trisearch_control::search::{Variant, free_margin_m, mission, motion};
 use trisearch_control::{MissionKind, NeighbourReading, OdometryPose, SonarReading};
@@ -146,49 +144,38 @@ fn an_edge_along_a_wall_needs_less_clearance_than_its_vertex() {
 }
 
 #[test]
-fn pending_candidates_are_looked_at_a_bounded_number_of_times() {
-    let mut pending = Pending::default();
-    let mut map = TopoMap::new();
-    let (a, b, from) = (
-        VertexIndex::new(1, 0),
-        VertexIndex::new(0, 1),
-        VertexIndex::new(0, 0),
-    );
-    pending.unsettled(a, from);
-    pending.unsettled(b, from);
-    assert_eq!(pending.open(&map, MAX_LOOKS), vec![(b, from), (a, from)]);
-    // b joins the map (someone detected it): no more looks.
-    map.insert_detected(b);
-    assert_eq!(pending.open(&map, MAX_LOOKS), vec![(a, from)]);
-    for _ in 1..MAX_LOOKS {
-        pending.unsettled(a, from);
-    }
-    assert!(pending.open(&map, MAX_LOOKS).is_empty());
-    pending.unsettled(b, from);
-    pending.settled(b);
-    assert!(pending.open(&TopoMap::new(), MAX_LOOKS).is_empty());
-}
-
-#[test]
-fn the_search_is_not_finished_while_work_is_open() {
+fn the_search_is_finished_when_nothing_reachable_is_unvisited() {
     use MissionKind::{Explore, Patrol, Targets};
-    let done = |mission, map: &TopoMap, open_work, out_of_reach, known, total| {
-        mission::finished(mission, map, open_work, out_of_reach, known, total)
+    let done = |mission, map: &TopoMap, out_of_reach, known, total| {
+        mission::finished(mission, map, out_of_reach, known, total)
     };
     let mut map = TopoMap::new();
     map.mark_visited(VertexIndex::new(0, 0), 3);
     map.give_up(VertexIndex::new(1, 0), 4);
-    assert!(done(Explore, &map, 0, false, 0, 0));
-    assert!(!done(Explore, &map, 1, false, 0, 0));
-    assert!(!done(Targets, &map, 2, false, 0, 0));
-    // Rule (5): targets found end the mission whatever is open.
-    assert!(done(Targets, &map, 2, false, 1, 1));
+    assert!(
+        done(Explore, &map, false, 0, 0),
+        "a given-up vertex is not unvisited"
+    );
+    assert!(
+        !done(Targets, &map, false, 0, 2),
+        "rule (5): targets still missing"
+    );
+    assert!(
+        done(Targets, &map, false, 2, 2),
+        "rule (5): every target found"
+    );
     // An unvisited vertex keeps the robot going, unless it found no way to it.
     map.insert_detected(VertexIndex::new(2, 0));
-    assert!(!done(Explore, &map, 0, false, 0, 0));
-    assert!(done(Explore, &map, 0, true, 0, 0));
-    assert!(!done(Explore, &map, 1, true, 0, 0));
-    assert!(!done(Patrol, &map, 0, true, 0, 0));
+    assert!(!done(Explore, &map, false, 0, 0));
+    assert!(
+        !done(Targets, &map, false, 0, 0),
+        "no targets: the explore rule"
+    );
+    assert!(done(Explore, &map, true, 0, 0));
+    assert!(
+        !done(Patrol, &map, true, 0, 0),
+        "patrol never ends by itself"
+    );
 }
 
 #[test]

@@ -62,7 +62,7 @@ const GOLDEN: [&str; 10] = [
     "FinishedIncomplete tick 362 trajectory 0x0463e85278a00a7b",
     "FinishedIncomplete tick 907 trajectory 0x1fbe6483c295d599",
     "FinishedIncomplete tick 1173 trajectory 0x368e19cd3073497a",
-    "TimeLimit tick 1500 trajectory 0x26851dcb9b55de9b",
+    "TimeLimit tick 1500 trajectory 0xa6557cb479d77da0",
     "TimeLimit tick 1500 trajectory 0xd53e6daeed60b0f2",
     "TargetsFound tick 1455 trajectory 0x63c087322c2a647d",
     "TargetsFound tick 3593 trajectory 0xd4193b5aca572c0e",

@@ -20,7 +20,7 @@
 use std::collections::{BTreeMap, VecDeque};
 
 use nalgebra::{Point2, Vector2};
-use trisearch_lattice::{Grid, TopoMap, VertexIndex, normalize_angle};
+use trisearch_lattice::{Grid, VertexIndex, normalize_angle};
 
 use crate::observation::{NeighbourReading, OdometryPose, SonarReading};
 use crate::search::navigation::NavMap;
@@ -294,50 +294,9 @@ pub fn aim_heading(heading_rad: f64, direction_rad: f64, sonar: &[SonarReading])
         .map_or(direction_rad, |(_, h)| normalize_angle(h))
 }
 
-/// One-step neighbours of visited vertices that the sonar could not settle yet (neither
-/// free nor blocked even with a beam aimed at them, typically because another robot stood
-/// in the beam): they are looked at again before the robot calls its search finished.
-#[derive(Debug, Clone, Default)]
-pub struct Pending {
-    /// Candidate -> (a visited vertex next to it to look from, looks so far).
-    by_vertex: BTreeMap<VertexIndex, (VertexIndex, u32)>,
-}
-
-impl Pending {
-    /// A look from `from` left `candidate` unknown.
-    pub fn unsettled(&mut self, candidate: VertexIndex, from: VertexIndex) {
-        let entry = self.by_vertex.entry(candidate).or_insert((from, 0));
-        entry.0 = from;
-        entry.1 += 1;
-    }
-
-    /// The sonar settled `candidate` (free or blocked).
-    pub fn settled(&mut self, candidate: VertexIndex) {
-        self.by_vertex.remove(&candidate);
-    }
-
-    /// The candidates the map does not contain yet and still worth a look (fewer than
-    /// `max_looks` looks so far), each with the vertex to look from, in index order.
-    pub fn open(&self, map: &TopoMap, max_looks: u32) -> Vec<(VertexIndex, VertexIndex)> {
-        self.by_vertex
-            .iter()
-            .filter(|(v, (_, looks))| !map.contains(**v) && *looks < max_looks)
-            .map(|(v, (from, _))| (*v, *from))
-            .collect()
-    }
-
-    /// After a rename the indices mean other vertices.
-    pub fn clear(&mut self) {
-        self.by_vertex.clear();
-    }
-}
-
 /// Clearance beyond the robot's radius a segment to a candidate needs from every hit (the
 /// vertex itself needs the full free margin): the sonar's noise plus a little.
 pub const EDGE_MARGIN_EXTRA_M: f64 = 0.05;
-
-/// Looks (each with a beam aimed at it) before an unsettled candidate is left alone.
-pub const MAX_LOOKS: u32 = 3;
 
 /// Aimed looks per vertex arrival (one per one-step neighbour at most).
 pub const LOOKS_PER_VERTEX: usize = 6;

@@ -5,22 +5,17 @@ use trisearch_lattice::TopoMap;
 
 use crate::controller::MissionKind;
 
-/// Whether the robot has nothing left to do. `open_work` counts what the robot itself
-/// still means to do although the map has no unvisited vertex (trisearch; always 0 for
-/// `paper`): given-up vertices it will retry and candidates next to visited vertices it
-/// will look at again (a robot that stopped with those would leave reachable vertices out
-/// of the map for good).
+/// Whether the robot has nothing left to do.
 /// `out_of_reach`: the unvisited vertices the map still has are ones this robot found no
 /// way to (trisearch).
 pub fn finished(
     mission: MissionKind,
     map: &TopoMap,
-    open_work: usize,
     out_of_reach: bool,
     targets_known: usize,
     targets_total: u32,
 ) -> bool {
-    let explored = (!map.has_unvisited() || out_of_reach) && open_work == 0;
+    let explored = !map.has_unvisited() || out_of_reach;
     match mission {
         MissionKind::Explore => explored,
         // Rule (5); with no targets to find it is the explore rule.

@@ -202,7 +202,6 @@ impl Search {
                     && mission::finished(
                         core.mission,
                         &core.map,
-                        core.open_work,
                         self.pieces.out_of_reach(),
                         core.targets.len(),
                         core.targets_total,

@@ -30,7 +30,7 @@ impl Search {
 
     /// Map making at `at`; then, where a piece aims beams, aim a transducer at the next
     /// one-step neighbour the sonar has not settled (least rotation first); when all are
-    /// settled or looked at, remember the unsettled ones and choose the next target.
+    /// settled or looked at, choose the next target.
     pub(crate) fn look_or_choose(
         &mut self,
         at: VertexIndex,
@@ -64,12 +64,7 @@ impl Search {
                     aimed,
                 };
             }
-            _ => {
-                for v in unsettled {
-                    self.core.pending.unsettled(v, at);
-                }
-                self.choose_next(obs);
-            }
+            _ => self.choose_next(obs),
         }
     }
 
@@ -85,12 +80,10 @@ impl Search {
             match verdict {
                 Verdict::Free => {
                     core.map.insert_detected(v);
-                    core.pending.settled(v);
                 }
                 Verdict::Unknown if v.is_neighbour(at) && !core.map.contains(v) => {
                     unsettled.push(v);
                 }
-                Verdict::Blocked if v.is_neighbour(at) => core.pending.settled(v),
                 _ => {}
             }
         }
@@ -106,7 +99,6 @@ impl Search {
         for (v, verdict) in verdicts {
             if verdict == Verdict::Free {
                 self.core.map.insert_detected(v);
-                self.core.pending.settled(v);
             }
         }
     }

@@ -22,7 +22,7 @@ use trisearch_lattice::{Grid, TopoMap, VertexIndex};
 use crate::controller::{ControllerContext, ControllerEvent, MissionKind, Phase};
 use crate::observation::{Observation, OdometryPose, RobotId};
 use crate::search::consensus::{History, Leadership, Neighbours};
-use crate::search::mapping::{self, Mapper};
+use crate::search::mapping::Mapper;
 use crate::search::mission;
 use crate::search::motion::Limits;
 use crate::search::params::{Params, arrival_tolerance_m, free_margin_m};
@@ -104,10 +104,6 @@ pub struct Core {
     pub targets: BTreeSet<u32>,
     pub targets_sent: usize,
     pub mode: Mode,
-    /// Neighbours of visited vertices the sonar has not settled yet.
-    pub pending: mapping::Pending,
-    /// Work left besides unvisited vertices, as of the last choice.
-    pub open_work: usize,
     /// The latest odometry position, and the whole pose as the robot believes it.
     pub here: Point2<f64>,
     pub believed: OdometryPose,
@@ -167,8 +163,6 @@ impl Core {
             targets: BTreeSet::new(),
             targets_sent: 0,
             mode: Mode::Idle { since_tick: 0 },
-            pending: mapping::Pending::default(),
-            open_work: 0,
             here: Point2::origin(),
             believed: OdometryPose::default(),
             events: Vec::new(),

@@ -102,7 +102,6 @@ impl Search {
         );
         core.anchor = n.anchor;
         core.sharer.reset();
-        core.pending.clear();
         self.pieces.on_adopted(&adoption);
         // Names changed: plan afresh from the vertex the robot is nearest to.
         let far = adoption == Adoption::NewLattice

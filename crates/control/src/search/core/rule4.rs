@@ -35,17 +35,15 @@ impl Search {
         let mut errand = plan.as_ref().and_then(|p| pieces.takes_over(&self.core, p));
         let stranded = plan.is_none() && self.core.map.has_unvisited();
         self.pieces.on_choice(stranded);
-        self.core.open_work = 0;
         if plan.is_none() {
             (plan, errand) = self.fallback(here, at, tick);
         }
         self.start_trip(plan, errand, tick);
     }
 
-    /// The pieces' fallbacks in order, until one proposes a trip; the work they still
-    /// mean to do is counted on the way.
+    /// The pieces' fallbacks in order, until one proposes a trip.
     fn fallback(
-        &mut self,
+        &self,
         here: nalgebra::Point2<f64>,
         at: VertexIndex,
         tick: u64,
@@ -57,20 +55,15 @@ impl Search {
             at,
             tick,
         };
-        let mut open_work = 0;
-        let mut chosen = (None, None);
         for (by, piece) in self.pieces.0.iter().enumerate() {
-            open_work += piece.open_work(&ctx);
             if let Some(found) = piece.fallback(&ctx) {
-                chosen = (
+                return (
                     Some(found.plan),
                     found.errand.map(|about| Errand { by, about }),
                 );
-                break;
             }
         }
-        self.core.open_work = open_work;
-        chosen
+        (None, None)
     }
 
     fn start_trip(&mut self, plan: Option<Plan>, errand: Option<Errand>, tick: u64) {

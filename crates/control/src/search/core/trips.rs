@@ -184,11 +184,6 @@ impl Search {
         for i in 0..self.pieces.0.len() {
             match self.pieces.0[i].on_the_way(&self.core, &way) {
                 Some(WayAction::SurveyHere) => self.survey_here(),
-                Some(WayAction::VisitPassed(v)) => {
-                    self.core.map.mark_visited(v, tick);
-                    self.pieces.on_passed(v, here);
-                    self.survey(v);
-                }
                 None => {}
             }
         }

@@ -19,7 +19,6 @@ mod fill_holes;
 mod intents;
 mod keep_right;
 mod lattices;
-mod looks;
 mod make_way;
 mod on_the_way;
 mod own_visits;
@@ -29,6 +28,7 @@ mod replanning;
 mod retries;
 mod slack;
 mod stage1;
+mod stalest_patrol;
 mod steady_link;
 mod sweep_edges;
 mod team_verdicts;
@@ -81,8 +81,6 @@ pub struct GiveUp {
 pub enum WayAction {
     /// Map making from where the robot stands.
     SurveyHere,
-    /// The robot stands on vertex `at` on its way: count it visited and map from it.
-    VisitPassed(VertexIndex),
 }
 
 /// A travel tick, as the on-the-way hooks see it.
@@ -297,11 +295,6 @@ pub trait Piece: std::fmt::Debug + Send {
     }
     /// Rule (4) found nothing and the map still has unvisited vertices (`stranded`), or not.
     fn on_choice(&mut self, _stranded: bool) {}
-    /// Work this piece still means to do although nothing is unvisited (asked when rule (4)
-    /// and the fallbacks before this one found nothing).
-    fn open_work(&self, _ctx: &Choosing) -> usize {
-        0
-    }
     /// What to do when rule (4) and the fallbacks before this one found nothing.
     fn fallback(&self, _ctx: &Choosing) -> Option<Fallback> {
         None
@@ -362,8 +355,6 @@ pub trait Piece: std::fmt::Debug + Send {
     fn on_given_up(&mut self, _core: &Core, _given: &GiveUp) {}
     /// The robot arrived at `at` (rule (4)), standing at `here`.
     fn on_arrived(&mut self, _at: VertexIndex, _here: Point2<f64>) {}
-    /// The robot counted `at` visited on its way.
-    fn on_passed(&mut self, _at: VertexIndex, _here: Point2<f64>) {}
     fn on_the_way(&mut self, _core: &Core, _way: &Way) -> Option<WayAction> {
         None
     }
@@ -401,15 +392,13 @@ pub const TRISEARCH: &[(&str, Make)] = &[
     ("aimed-looks", aimed_looks::make_aimed_looks),
     ("occluded-reachable", aimed_looks::make_occluded_reachable),
     ("map-while-driving", on_the_way::make_map_while_driving),
-    ("visits-on-the-way", on_the_way::make_visits_on_the_way),
     ("own-visits", own_visits::make),
     ("walled-inside", walled_inside::make),
     ("replanning", replanning::make_replanning),
     ("foreseen-et", replanning::make_foreseen_et),
     ("out-of-reach", retries::make_out_of_reach),
-    ("stalest-patrol", looks::make_stalest_patrol),
+    ("stalest-patrol", stalest_patrol::make),
     ("retries", retries::make_retries),
-    ("looks", looks::make_looks),
     ("sweep-edges", sweep_edges::make),
     ("make-way", make_way::make),
     ("et-slack", slack::make),
@@ -715,12 +704,6 @@ impl Pieces {
     pub fn on_arrived(&mut self, at: VertexIndex, here: Point2<f64>) {
         for p in &mut self.0 {
             p.on_arrived(at, here);
-        }
-    }
-
-    pub fn on_passed(&mut self, at: VertexIndex, here: Point2<f64>) {
-        for p in &mut self.0 {
-            p.on_passed(at, here);
         }
     }
 

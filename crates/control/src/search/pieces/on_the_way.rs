@@ -2,10 +2,6 @@
 //! second, out to three sides, not only at vertices (a door passed between two vertices
 //! shows the room behind it for a moment only); a robot that ends stage 1 off a vertex
 //! maps from where it stands rather than vouching for the vertex it could not reach.
-//! `visits-on-the-way` (item 4): a vertex passed within the arrival tolerance on the way
-//! counts as visited.
-
-use trisearch_lattice::VertexState;
 
 use crate::controller::ControllerContext;
 use crate::search::core::Core;
@@ -34,24 +30,6 @@ impl Piece for MapWhileDriving {
         (way.tick + u64::from(core.id))
             .is_multiple_of(SURVEY_ON_THE_WAY_TICKS)
             .then_some(WayAction::SurveyHere)
-    }
-}
-
-#[derive(Debug)]
-pub struct VisitsOnTheWay;
-
-pub fn make_visits_on_the_way(_: &ControllerContext) -> Box<dyn Piece> {
-    Box::new(VisitsOnTheWay)
-}
-
-impl Piece for VisitsOnTheWay {
-    fn name(&self) -> &'static str {
-        "visits-on-the-way"
-    }
-
-    fn on_the_way(&mut self, core: &Core, way: &Way) -> Option<WayAction> {
-        (way.at != way.target && way.on_it && core.map.state(way.at) == Some(VertexState::Detected))
-            .then_some(WayAction::VisitPassed(way.at))
     }
 }
 
@@ -85,28 +63,5 @@ mod tests {
             "robot 1: ticks where (tick + 1) is a multiple of 5"
         );
         assert!(piece.maps_where_stage1_ends());
-    }
-
-    #[test]
-    fn a_detected_vertex_passed_on_counts_visited() {
-        let mut core = core(MissionKind::Explore);
-        let mut piece = VisitsOnTheWay;
-        assert_eq!(
-            piece.on_the_way(&core, &way(1, true)),
-            None,
-            "not in the map"
-        );
-        core.map.insert_detected(v(0, 0));
-        assert_eq!(piece.on_the_way(&core, &way(1, false)), None, "not on it");
-        assert_eq!(
-            piece.on_the_way(&core, &way(1, true)),
-            Some(WayAction::VisitPassed(v(0, 0)))
-        );
-        core.map.mark_visited(v(0, 0), 1);
-        assert_eq!(
-            piece.on_the_way(&core, &way(2, true)),
-            None,
-            "already visited"
-        );
     }
 }

@@ -70,10 +70,6 @@ impl Piece for OwnVisits {
         self.0.record(at, here);
     }
 
-    fn on_passed(&mut self, at: VertexIndex, here: Point2<f64>) {
-        self.0.record(at, here);
-    }
-
     /// An owed vertex passed on the way is paid.
     fn on_the_way(&mut self, _: &Core, way: &Way) -> Option<WayAction> {
         if way.at != way.target && way.on_it && self.0.owes(way.at) {
