@@ -343,7 +343,7 @@ pub trait Piece: std::fmt::Debug + Send {
     /// The errand's trip to `spot` ended, there (`arrived`) or not.
     fn spot_ended(&mut self, _core: &Core, _spot: Point2<f64>, _arrived: bool) {}
     /// The errand ended without arriving; Some(second attempt) when the core is to give
-    /// its target up as for a failed visit. May change the core's pending looks.
+    /// its target up as for a failed visit.
     fn errand_failed(
         &mut self,
         _core: &mut Core,
