@@ -252,7 +252,7 @@ impl Search {
         }
         let second_attempt = match trip.errand {
             None => false,
-            Some(errand) => match self.pieces.errand_failed(&mut self.core, errand, target) {
+            Some(errand) => match self.pieces.errand_failed(&self.core, errand, target) {
                 Some(second) => second,
                 None => return,
             },

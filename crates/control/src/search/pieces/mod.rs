@@ -346,7 +346,7 @@ pub trait Piece: std::fmt::Debug + Send {
     /// its target up as for a failed visit.
     fn errand_failed(
         &mut self,
-        _core: &mut Core,
+        _core: &Core,
         _errand: Errand,
         _target: VertexIndex,
     ) -> Option<bool> {
@@ -688,7 +688,7 @@ impl Pieces {
 
     pub fn errand_failed(
         &mut self,
-        core: &mut Core,
+        core: &Core,
         errand: Errand,
         target: VertexIndex,
     ) -> Option<bool> {

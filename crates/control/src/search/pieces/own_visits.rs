@@ -61,7 +61,7 @@ impl Piece for OwnVisits {
     }
 
     /// It was stood on once; nothing to give up for the team.
-    fn errand_failed(&mut self, _: &mut Core, _: Errand, target: VertexIndex) -> Option<bool> {
+    fn errand_failed(&mut self, _: &Core, _: Errand, target: VertexIndex) -> Option<bool> {
         self.0.forgive(target);
         None
     }
@@ -124,7 +124,7 @@ mod tests {
         assert!(!piece.owes_visit(v(1, 0)), "nothing reachable: forgiven");
         let (mut piece, _) = owing();
         let errand = Errand { by: 0, about: None };
-        assert_eq!(piece.errand_failed(&mut core, errand, v(1, 0)), None);
+        assert_eq!(piece.errand_failed(&core, errand, v(1, 0)), None);
         assert!(!piece.owes_visit(v(1, 0)), "the trip failed: forgiven");
     }
 }

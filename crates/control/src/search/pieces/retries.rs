@@ -74,7 +74,7 @@ impl Piece for Retries {
         core.map.state(target) != Some(VertexState::Visited)
     }
 
-    fn errand_failed(&mut self, _: &mut Core, _: Errand, _: VertexIndex) -> Option<bool> {
+    fn errand_failed(&mut self, _: &Core, _: Errand, _: VertexIndex) -> Option<bool> {
         Some(true)
     }
 }
@@ -153,7 +153,7 @@ mod tests {
         assert!(piece.errand_wanted(&core, errand, v(2, 0)));
         core.map.mark_visited(v(2, 0), 20);
         assert!(!piece.errand_wanted(&core, errand, v(2, 0)));
-        assert_eq!(piece.errand_failed(&mut core, errand, v(2, 0)), Some(true));
+        assert_eq!(piece.errand_failed(&core, errand, v(2, 0)), Some(true));
     }
 
     #[test]

@@ -82,7 +82,7 @@ impl Piece for SweepEdges {
     }
 
     /// Nothing to give up for the team: that edge is done with.
-    fn errand_failed(&mut self, _: &mut Core, errand: Errand, target: VertexIndex) -> Option<bool> {
+    fn errand_failed(&mut self, _: &Core, errand: Errand, target: VertexIndex) -> Option<bool> {
         self.swept(errand, target);
         None
     }
