@@ -109,7 +109,7 @@ mod tests {
 
     #[test]
     fn a_debt_is_paid_by_standing_on_it_or_forgiven() {
-        let (mut piece, mut core) = owing();
+        let (mut piece, core) = owing();
         let way = Way {
             here: core.grid.point(v(1, 0)),
             target: v(3, 0),
