@@ -79,10 +79,33 @@ def targets_table(name, sizes=(1, 5, 10)):
         lines.append(f'| {n} | ' + ' | '.join(cells) + ' |')
     return '\n'.join(lines)
 
+def mean_99_table(names, sizes=(1, 5, 10)):
+    """Mean time to 99 % over the runs that got there, with how many did (censored runs left out)."""
+    groups = {}
+    for name in names:
+        for r in runs(name):
+            groups.setdefault((label(r['summary']), r['robots']), []).append(r)
+    algos = []
+    for (a, _) in groups:
+        if a not in algos:
+            algos.append(a)
+    lines = ['| algorithm | 1 robot | 5 robots | 10 robots |', '|---|---|---|---|']
+    for a in algos:
+        cells = []
+        for n in sizes:
+            g = groups.get((a, n), [])
+            t = [x['summary']['area_coverage_times_s']['99'] for x in g]
+            t = [v for v in t if v is not None]
+            cells.append((f'{st.mean(t):.0f}' if t else 'none') + f' ({len(t)}/{len(g)})')
+        lines.append(f'| `{a}` | ' + ' | '.join(cells) + ' |')
+    return '\n'.join(lines)
+
 if __name__ == '__main__':
     for world in ('open-400', 'paper-528'):
         print(f'\n**{world}**\n')
         print(explore_table([world, world + '-levy']))
+        print(f'\n**{world}: mean time to 99 % over the runs that got there**\n')
+        print(mean_99_table([world, world + '-levy']))
     for name in ('open-400-targets', 'paper-targets'):
         print(f'\n**{name}**\n')
         print(targets_table(name))
