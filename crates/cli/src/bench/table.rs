@@ -146,7 +146,7 @@ pub fn table(report: &BenchReport) -> String {
 /// Milliseconds per tick of each phase (docs/benchmarks.md, "Phases").
 fn phase_table(report: &BenchReport) -> String {
     let mut out = String::from(
-        "\n| ms per tick | sensing | physics | radio | handshake | controllers | metrics | recorder | faults | setup\n|---|---|---|---|---|---|---|---|---|---|\n",
+        "\n| ms per tick | sensing | physics | radio | handshake | controllers | metrics | recorder | faults | setup |\n|---|---|---|---|---|---|---|---|---|---|\n",
     );
     let mut line = |name: String, phases: &PhaseTimes, handshake_s: f64, ticks: u64| {
         let ms = |s: f64| format!("{:.3}", s * 1e3 / ticks.max(1) as f64);
