@@ -32,15 +32,16 @@ def cell_time(group, key):
         return f'>{st.median(ends):.0f} ({k}/{n})'
     return f'{med:.0f}' + ('' if k == n else f' ({k}/{n})')
 
-def explore_table(names, sizes=(1, 5, 10)):
+def grouped(names):
+    """The runs of the sweeps `names` by (algorithm label, robots), and the labels in order of appearance."""
     groups = {}
     for name in names:
         for r in runs(name):
             groups.setdefault((label(r['summary']), r['robots']), []).append(r)
-    algos = []
-    for (a, _) in groups:
-        if a not in algos:
-            algos.append(a)
+    return groups, list(dict.fromkeys(a for a, _ in groups))
+
+def explore_table(names, sizes=(1, 5, 10)):
+    groups, algos = grouped(names)
     lines = ['| algorithm | 90 %, 1 robot | 5 robots | 10 robots | 99 %, 1 robot | 5 robots | 10 robots | area at the end, 1 / 5 / 10 |',
              '|---|---|---|---|---|---|---|---|']
     for a in algos:
@@ -58,13 +59,7 @@ def explore_table(names, sizes=(1, 5, 10)):
     return '\n'.join(lines)
 
 def targets_table(name, sizes=(1, 5, 10)):
-    groups = {}
-    for r in runs(name):
-        groups.setdefault((label(r['summary']), r['robots']), []).append(r)
-    algos = []
-    for (a, _) in groups:
-        if a not in algos:
-            algos.append(a)
+    groups, algos = grouped([name])
     lines = ['| robots | ' + ' | '.join(f'`{a}`' for a in algos) + ' |', '|---|' + '---|' * len(algos)]
     for n in sizes:
         cells = []
@@ -81,14 +76,7 @@ def targets_table(name, sizes=(1, 5, 10)):
 
 def mean_99_table(names, sizes=(1, 5, 10)):
     """Mean time to 99 % over the runs that got there, with how many did (censored runs left out)."""
-    groups = {}
-    for name in names:
-        for r in runs(name):
-            groups.setdefault((label(r['summary']), r['robots']), []).append(r)
-    algos = []
-    for (a, _) in groups:
-        if a not in algos:
-            algos.append(a)
+    groups, algos = grouped(names)
     lines = ['| algorithm | 1 robot | 5 robots | 10 robots |', '|---|---|---|---|']
     for a in algos:
         cells = []
