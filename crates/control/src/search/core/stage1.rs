@@ -8,7 +8,7 @@ use trisearch_lattice::{Grid, VertexIndex, lattice_angle_difference};
 use crate::controller::Phase;
 use crate::observation::{Command, Observation, RobotId};
 use crate::search::Search;
-use crate::search::consensus::{Leadership, rule_one};
+use crate::search::consensus::{Leadership, agrees_with_all, rule_one};
 use crate::search::core::{Core, Mode};
 use crate::search::motion;
 
@@ -32,9 +32,8 @@ impl Search {
     pub(crate) fn consensus_step(&mut self, obs: &Observation) -> Command {
         let tick = obs.tick;
         let here = Core::position(obs);
-        let round = self.core.params.consensus_round_ticks.max(1);
-        let took_from = if tick.is_multiple_of(round) {
-            self.consensus_round(tick, round)
+        let took_from = if self.core.rounds.is_boundary(tick) {
+            self.consensus_round(tick, self.core.rounds.ticks())
         } else {
             None
         };
@@ -103,7 +102,7 @@ impl Search {
             core.agree_count = core.params.agree_rounds;
             return Some(id);
         }
-        average_round(core, since);
+        average_round(core, since, tick.saturating_sub(round));
         None
     }
 
@@ -168,12 +167,20 @@ impl Search {
     }
 }
 
-/// Rule (1) proper: the leader's representatives of every active neighbour's θ and q,
-/// averaged, and the agreement test.
-fn average_round(core: &mut Core, since: u64) {
+/// Rule (1) proper: the leader's representatives of θ and q averaged over the neighbours
+/// whose values of this round arrived (sent since `round_start`: an older value would mix
+/// rounds; a settled neighbour's grid is frozen, so any of its beacons is of this round),
+/// and the agreement test over every active neighbour's latest value.
+fn average_round(core: &mut Core, since: u64, round_start: u64) {
     let others: Vec<Grid> = core
         .neighbours
         .active(since, MIN_FRAME_SAMPLES)
+        .map(|(_, n)| n.grid_in_my_frame())
+        .collect();
+    let this_round: Vec<Grid> = core
+        .neighbours
+        .active(since, MIN_FRAME_SAMPLES)
+        .filter(|(_, n)| n.settled || n.sent_tick >= round_start)
         .map(|(_, n)| n.grid_in_my_frame())
         .collect();
     let previous_leader = core.leadership.leader;
@@ -193,13 +200,13 @@ fn average_round(core: &mut Core, since: u64) {
         .active(since, MIN_FRAME_SAMPLES)
         .all(|(_, n)| n.leader == leader);
     let reference = core.leadership.reference;
-    let (next, agree) = rule_one(
+    let agree = agrees_with_all(
         &core.grid,
         &others,
-        &reference,
         core.params.agree_tol_m,
         core.params.agree_tol_rad,
     );
+    let next = rule_one(&core.grid, &this_round, &reference);
     // Local agreement alone is not enough: two parts of the team joined by a thin link
     // can each agree internally while still far apart. So the robot must also share its
     // neighbours' leader and agree with the leader's grid as relayed to it (within a
