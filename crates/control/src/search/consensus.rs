@@ -21,7 +21,8 @@ use crate::search::wire::{Beacon, FLAG_SETTLED};
 /// measurements of the tick it was sent at (robots move between ticks). Long enough for a
 /// link that delivers 12 s late at the default 0.1 s tick: a beacon older than the history
 /// gives no frame sample, and a neighbour heard only through such beacons never becomes
-/// usable.
+/// usable. (Frame samples are not agreement: with rounds that long, the 10 rounds a leader
+/// must hold outlast stage 1's 120 s cap from about 10 s of delay on.)
 pub const HISTORY_TICKS: usize = 128;
 /// A sample this far from the running estimate is an outlier (a bad bearing, a reset).
 const OUTLIER_M: f64 = 1.5;
@@ -86,9 +87,10 @@ pub struct Neighbour {
     pub align_hops: u8,
     pub settled: bool,
     pub heard_tick: u64,
-    /// The tick its latest beacon was sent in (its values are those of that tick).
+    /// The tick the latest beacon received from it was sent in (its values are those of
+    /// that tick).
     pub sent_tick: u64,
-    /// Its position in my odometry frame at `heard_tick`.
+    /// Its position in my odometry frame at `sent_tick`.
     pub position: Point2<f64>,
 }
 

@@ -17,6 +17,8 @@ pub struct RoundClock {
     base_ticks: u64,
     longest_ticks: u64,
     ticks: u64,
+    /// The tick the last round ended on.
+    last_boundary_tick: u64,
 }
 
 impl RoundClock {
@@ -28,6 +30,7 @@ impl RoundClock {
             base_ticks,
             longest_ticks: longest_ticks.div_ceil(base_ticks).max(1) * base_ticks,
             ticks: base_ticks,
+            last_boundary_tick: 0,
         }
     }
 
@@ -51,6 +54,12 @@ impl RoundClock {
     pub fn is_boundary(&self, tick: u64) -> bool {
         tick.is_multiple_of(self.ticks)
     }
+
+    /// Ends the round at boundary `tick`; returns the tick the round began on (the
+    /// previous boundary: after the round grew, not `tick` minus the new length).
+    pub fn end_round(&mut self, tick: u64) -> u64 {
+        std::mem::replace(&mut self.last_boundary_tick, tick)
+    }
 }
 
 #[cfg(test)]
@@ -65,6 +74,18 @@ mod tests {
         clock.hear(2, 2, 0);
         assert_eq!(clock.ticks(), 5);
         assert!(clock.is_boundary(10) && !clock.is_boundary(12));
+    }
+
+    #[test]
+    fn a_round_begins_where_the_last_one_ended() {
+        let mut clock = RoundClock::new(5, 128);
+        assert_eq!(clock.end_round(5), 0);
+        assert_eq!(clock.end_round(10), 5);
+        // The round grows to 15 ticks: the next boundary is 15, and that round began at
+        // 10, not at 15 − 15.
+        clock.hear(10, 2, 5);
+        assert!(clock.is_boundary(15));
+        assert_eq!(clock.end_round(15), 10);
     }
 
     #[test]

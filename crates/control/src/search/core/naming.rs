@@ -26,7 +26,10 @@ impl Search {
                 if from == core.id {
                     return;
                 }
-                if !stage2 {
+                // A settled sender's grid is frozen, so its beacons count whatever their
+                // age (stage 1's average) and say nothing about how long a round must be;
+                // in stage 2 they also queue behind map packets on a capped link.
+                if !stage2 && beacon.flags & FLAG_SETTLED == 0 {
                     core.rounds.hear(
                         tick.saturating_sub(beacon.tick),
                         STAGE1_BEACON_TICKS,

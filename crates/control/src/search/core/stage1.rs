@@ -33,7 +33,8 @@ impl Search {
         let tick = obs.tick;
         let here = Core::position(obs);
         let took_from = if self.core.rounds.is_boundary(tick) {
-            self.consensus_round(tick, self.core.rounds.ticks())
+            let round_start = self.core.rounds.end_round(tick);
+            self.consensus_round(tick, round_start)
         } else {
             None
         };
@@ -82,8 +83,8 @@ impl Search {
 
     /// One round of rule (1); returns the neighbour whose settled grid was taken instead,
     /// if a piece takes those.
-    fn consensus_round(&mut self, tick: u64, round: u64) -> Option<RobotId> {
-        let since = tick.saturating_sub(2 * round);
+    fn consensus_round(&mut self, tick: u64, round_start: u64) -> Option<RobotId> {
+        let since = tick.saturating_sub(2 * self.core.rounds.ticks());
         let core = &mut self.core;
         let settled = self
             .pieces
@@ -102,7 +103,7 @@ impl Search {
             core.agree_count = core.params.agree_rounds;
             return Some(id);
         }
-        average_round(core, since, tick.saturating_sub(round));
+        average_round(core, since, round_start);
         None
     }
 
@@ -169,7 +170,8 @@ impl Search {
 
 /// Rule (1) proper: the leader's representatives of θ and q averaged over the neighbours
 /// whose values of this round arrived (sent since `round_start`: an older value would mix
-/// rounds; a settled neighbour's grid is frozen, so any of its beacons is of this round),
+/// rounds; a settled neighbour's grid stays as it is unless it adopts another naming, so
+/// any of its beacons is of this round),
 /// and the agreement test over every active neighbour's latest value.
 fn average_round(core: &mut Core, since: u64, round_start: u64) {
     let others: Vec<Grid> = core
