@@ -59,15 +59,15 @@ const CASES: [Case; 10] = [
 /// The pinned fingerprint of each case in `CASES`, in order.
 const GOLDEN: [&str; 10] = [
     "FinishedIncomplete tick 724 trajectory 0xe24a5e71e938938d",
-    "FinishedIncomplete tick 376 trajectory 0xcd04226dc25fd91a",
+    "FinishedIncomplete tick 362 trajectory 0x0463e85278a00a7b",
     "FinishedIncomplete tick 907 trajectory 0x1fbe6483c295d599",
-    "FinishedIncomplete tick 1167 trajectory 0xf78c20e48fe0d77d",
-    "TimeLimit tick 1500 trajectory 0x677141ae088ba1c3",
-    "TimeLimit tick 1500 trajectory 0xc85956a64708018e",
+    "FinishedIncomplete tick 1173 trajectory 0x368e19cd3073497a",
+    "TimeLimit tick 1500 trajectory 0xa6557cb479d77da0",
+    "TimeLimit tick 1500 trajectory 0xd53e6daeed60b0f2",
     "TargetsFound tick 1455 trajectory 0x63c087322c2a647d",
-    "TargetsFound tick 3728 trajectory 0x8e6fa8a7e523224c",
+    "TargetsFound tick 3593 trajectory 0xd4193b5aca572c0e",
     "TimeLimit tick 1200 trajectory 0xc7be1e51a32914e7",
-    "TimeLimit tick 1200 trajectory 0xbbf7e14e512cad4b",
+    "TimeLimit tick 1200 trajectory 0x7b2f6f66ade22636",
 ];
 
 fn world_of(case: &Case) -> World {

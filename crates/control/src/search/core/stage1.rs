@@ -8,7 +8,7 @@ use trisearch_lattice::{Grid, VertexIndex, lattice_angle_difference};
 use crate::controller::Phase;
 use crate::observation::{Command, Observation, RobotId};
 use crate::search::Search;
-use crate::search::consensus::{Leadership, agrees_with_all, rule_one};
+use crate::search::consensus::{Leadership, rule_one};
 use crate::search::core::{Core, Mode};
 use crate::search::motion;
 
@@ -32,9 +32,9 @@ impl Search {
     pub(crate) fn consensus_step(&mut self, obs: &Observation) -> Command {
         let tick = obs.tick;
         let here = Core::position(obs);
-        let took_from = if self.core.rounds.is_boundary(tick) {
-            let round_start = self.core.rounds.end_round(tick);
-            self.consensus_round(tick, round_start)
+        let round = self.core.params.consensus_round_ticks.max(1);
+        let took_from = if tick.is_multiple_of(round) {
+            self.consensus_round(tick, round)
         } else {
             None
         };
@@ -83,8 +83,8 @@ impl Search {
 
     /// One round of rule (1); returns the neighbour whose settled grid was taken instead,
     /// if a piece takes those.
-    fn consensus_round(&mut self, tick: u64, round_start: u64) -> Option<RobotId> {
-        let since = tick.saturating_sub(2 * self.core.rounds.ticks());
+    fn consensus_round(&mut self, tick: u64, round: u64) -> Option<RobotId> {
+        let since = tick.saturating_sub(2 * round);
         let core = &mut self.core;
         let settled = self
             .pieces
@@ -103,7 +103,7 @@ impl Search {
             core.agree_count = core.params.agree_rounds;
             return Some(id);
         }
-        average_round(core, since, round_start);
+        average_round(core, since);
         None
     }
 
@@ -168,21 +168,12 @@ impl Search {
     }
 }
 
-/// Rule (1) proper: the leader's representatives of θ and q averaged over the neighbours
-/// whose values of this round arrived (sent since `round_start`: an older value would mix
-/// rounds; a settled neighbour's grid stays as it is unless it adopts another naming, so
-/// any of its beacons is of this round),
-/// and the agreement test over every active neighbour's latest value.
-fn average_round(core: &mut Core, since: u64, round_start: u64) {
+/// Rule (1) proper: the leader's representatives of every active neighbour's θ and q,
+/// averaged, and the agreement test.
+fn average_round(core: &mut Core, since: u64) {
     let others: Vec<Grid> = core
         .neighbours
         .active(since, MIN_FRAME_SAMPLES)
-        .map(|(_, n)| n.grid_in_my_frame())
-        .collect();
-    let this_round: Vec<Grid> = core
-        .neighbours
-        .active(since, MIN_FRAME_SAMPLES)
-        .filter(|(_, n)| n.settled || n.sent_tick >= round_start)
         .map(|(_, n)| n.grid_in_my_frame())
         .collect();
     let previous_leader = core.leadership.leader;
@@ -202,13 +193,13 @@ fn average_round(core: &mut Core, since: u64, round_start: u64) {
         .active(since, MIN_FRAME_SAMPLES)
         .all(|(_, n)| n.leader == leader);
     let reference = core.leadership.reference;
-    let agree = agrees_with_all(
+    let (next, agree) = rule_one(
         &core.grid,
         &others,
+        &reference,
         core.params.agree_tol_m,
         core.params.agree_tol_rad,
     );
-    let next = rule_one(&core.grid, &this_round, &reference);
     // Local agreement alone is not enough: two parts of the team joined by a thin link
     // can each agree internally while still far apart. So the robot must also share its
     // neighbours' leader and agree with the leader's grid as relayed to it (within a

@@ -16,7 +16,6 @@ mod alignment;
 mod calibration;
 mod fade_walls;
 mod fill_holes;
-mod finished_lattice;
 mod intents;
 mod keep_right;
 mod lattices;
@@ -388,7 +387,6 @@ pub const TRISEARCH: &[(&str, Make)] = &[
     ("alignment", alignment::make),
     ("new-lattice-when-far", lattices::make),
     ("steady-link-lattice", steady_link::make),
-    ("finished-keeps-lattice", finished_lattice::make),
     ("intents", intents::make),
     ("team-verdicts", team_verdicts::make),
     ("aimed-looks", aimed_looks::make_aimed_looks),

@@ -19,11 +19,8 @@ use crate::search::pieces::Piece;
 /// many as a naming needs frame samples.
 const STEADY_BEACONS: usize = 8;
 
-/// 30 s: with one beacon a second, a link losing up to ~73 % of its packets. A team map
-/// still follows a naming at 70 % loss (maps converge, the mission ends as fast as at 50 %);
-/// at 97 % a window of 120 s (links losing up to 93 %) still let robots start afresh on a
-/// lattice whose map never came, and search everything again (docs/reliability.md).
-const STEADY_WINDOW_TICKS: u64 = 300;
+/// 120 s: with one beacon a second, a link losing up to ~93 % of its packets.
+const STEADY_WINDOW_TICKS: u64 = 1200;
 
 #[derive(Debug, Default)]
 pub struct SteadyLinkLattice {
