@@ -3,7 +3,7 @@
 //! is reported as incomplete-by-design with its cause, not as a failed check; a controller
 //! that drops every packet it receives fails the map-convergence check, and the replay
 //! command it prints repeats the failing run exactly; the stage-1 consensus of a team is
-//! checked from its telemetry and holds.
+//! checked from its telemetry and holds, on late links too.
 
 use std::process::Output;
 
@@ -138,6 +138,48 @@ fn the_stage_1_consensus_is_checked_from_the_telemetry_and_holds_in_a_team() {
         );
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Rule (1) on links that deliver 1 s and 5 s late: the rounds stretch to the delay, so
+/// the disagreement still never grows (without that, robots averaged their own value with
+/// neighbours' two rounds old and overshot: 10.9° of growth here at 1 s), and the team
+/// still agrees and beats the radio cut (without that, 5 s outlived the history that pairs
+/// a beacon with the own measurements: no frame samples, stage 1 at its 120 s cap, three
+/// grids, 221 s against the radio cut's 119 s).
+#[test]
+fn late_links_keep_the_consensus_and_talking_still_pays() {
+    let output = stress(&[
+        "--robots",
+        "3",
+        "--only",
+        "latency-1s,latency-5s,radio-cut",
+        "--seeds",
+        "1..3",
+    ]);
+    let (stdout, stderr) = text(&output);
+    for check in [
+        "FAILED stage-1",
+        "FAILED talking never hurts",
+        "FAILED no panic",
+    ] {
+        assert!(
+            !stdout.contains(check),
+            "seeds 1-3, `{check}` in:\n{stdout}\n{stderr}"
+        );
+    }
+    let late = stdout
+        .lines()
+        .find(|l| l.starts_with("| `latency-5s` |"))
+        .unwrap_or_else(|| panic!("no latency-5s row in:\n{stdout}"));
+    let stage1_median_s: f64 = late
+        .split('|')
+        .nth(7)
+        .and_then(|c| c.trim().parse().ok())
+        .unwrap_or_else(|| panic!("no stage-1 median in {late}"));
+    assert!(
+        stage1_median_s < 120.0,
+        "seeds 1-3: stage 1 ran to its cap with 5 s latency: {late}"
+    );
 }
 
 #[test]

@@ -18,8 +18,12 @@ use crate::observation::{NeighbourReading, OdometryPose, RobotId};
 use crate::search::wire::{Beacon, FLAG_SETTLED};
 
 /// Own pose and neighbour readings of the last ticks, to pair a beacon with the
-/// measurements of the tick it was sent at (robots move between ticks).
-const HISTORY_TICKS: usize = 24;
+/// measurements of the tick it was sent at (robots move between ticks). Long enough for a
+/// link that delivers 12 s late at the default 0.1 s tick: a beacon older than the history
+/// gives no frame sample, and a neighbour heard only through such beacons never becomes
+/// usable. (Frame samples are not agreement: with rounds that long, the 10 rounds a leader
+/// must hold outlast stage 1's 120 s cap from about 10 s of delay on.)
+pub const HISTORY_TICKS: usize = 128;
 /// A sample this far from the running estimate is an outlier (a bad bearing, a reset).
 const OUTLIER_M: f64 = 1.5;
 const OUTLIER_RAD: f64 = 0.26;
@@ -52,7 +56,15 @@ impl History {
     }
 
     fn at(&self, tick: u64) -> Option<&PoseSample> {
-        self.samples.iter().rev().find(|s| s.tick == tick)
+        // One sample a tick: look where it should be first, then search (a robot that
+        // skipped a tick).
+        let last = self.samples.back()?;
+        let back = usize::try_from(last.tick.checked_sub(tick)?).ok()?;
+        let guess = self.samples.len().checked_sub(back + 1);
+        guess
+            .and_then(|i| self.samples.get(i))
+            .filter(|s| s.tick == tick)
+            .or_else(|| self.samples.iter().rev().find(|s| s.tick == tick))
     }
 }
 
@@ -75,7 +87,7 @@ pub struct Neighbour {
     pub align_hops: u8,
     pub settled: bool,
     pub heard_tick: u64,
-    /// Its position in my odometry frame at `heard_tick`.
+    /// Its position in my odometry frame at the tick its latest beacon was sent in.
     pub position: Point2<f64>,
 }
 
@@ -226,8 +238,17 @@ impl Neighbours {
     }
 }
 
-/// Rule (1) over the active neighbours; returns the new grid and whether every one of
-/// them already agreed with `mine` within the tolerances (and there was at least one).
+/// Whether every neighbour's grid (`others`, there must be at least one) agrees with
+/// `mine` within the tolerances: the end test of stage 1's rounds.
+pub fn agrees_with_all(mine: &Grid, others: &[Grid], tol_m: f64, tol_rad: f64) -> bool {
+    !others.is_empty()
+        && others.iter().all(|g| {
+            lattice_angle_difference(g.angle_rad, mine.angle_rad) <= tol_rad
+                && mine.origin_gap(g).norm() <= tol_m
+        })
+}
+
+/// Rule (1): the own grid averaged with the neighbours' latest grids (`theirs`).
 ///
 /// θ is only defined modulo 60° and q modulo lattice vectors, so every value is first
 /// replaced by its representative nearest to `reference`, the leader's grid as this robot
@@ -239,33 +260,19 @@ impl Neighbours {
 /// of 0.4–0.9 m frozen for 100 s). With one common reference all robots pick consistent
 /// representatives, the update is the linear average of points in one convex cell, and it
 /// converges on any connected graph.
-pub fn rule_one(
-    mine: &Grid,
-    others: &[Grid],
-    reference: &Grid,
-    tol_m: f64,
-    tol_rad: f64,
-) -> (Grid, bool) {
-    let agree = !others.is_empty()
-        && others.iter().all(|g| {
-            lattice_angle_difference(g.angle_rad, mine.angle_rad) <= tol_rad
-                && mine.origin_gap(g).norm() <= tol_m
-        });
+pub fn rule_one(mine: &Grid, theirs: &[Grid], reference: &Grid) -> Grid {
     let mut angle_sum_rad = 0.0;
     let mut origin_sum = nalgebra::Vector2::zeros();
-    for g in std::iter::once(mine).chain(others) {
+    for g in std::iter::once(mine).chain(theirs) {
         angle_sum_rad += angle_representative_near(g.angle_rad, reference.angle_rad);
         origin_sum += g.origin_representative_near(reference.origin).coords;
     }
-    let count = (others.len() + 1) as f64;
-    (
-        Grid {
-            origin: (origin_sum / count).into(),
-            angle_rad: angle_sum_rad / count,
-            side_m: mine.side_m,
-        },
-        agree,
-    )
+    let count = (theirs.len() + 1) as f64;
+    Grid {
+        origin: (origin_sum / count).into(),
+        angle_rad: angle_sum_rad / count,
+        side_m: mine.side_m,
+    }
 }
 
 /// Hops beyond which a leader claim is dropped: a leader that left the team is then

@@ -6,7 +6,7 @@
 //! Shared modules: [`params`] (parameters, shared constants), [`wire`] (packets),
 //! [`consensus`] (stage 1's frames and rule (1)), [`naming`] (canonical vertex names),
 //! [`mapping`] (map making from sonar), [`sharing`] (map gossip), [`planner`] (plans and
-//! rule (4)'s goal test), [`motion`] (potential field), [`mission`] (end tests), and the
+//! rule (4)'s goal test), [`motion`] (potential field), [`mission`] (end tests), [`rounds`] (stage 1's round length), and the
 //! pieces' own: [`navigation`], [`calibration`], [`revisit`], [`verdicts`].
 
 pub mod bucket_queue;
@@ -23,6 +23,7 @@ pub mod params;
 pub mod pieces;
 pub mod planner;
 pub mod revisit;
+pub mod rounds;
 pub mod sharing;
 pub mod verdicts;
 pub mod wire;
@@ -64,7 +65,7 @@ impl Variant {
 }
 
 /// Ticks between beacons in stage 1 (each one a frame sample for every neighbour).
-const STAGE1_BEACON_TICKS: u64 = 2;
+pub(crate) const STAGE1_BEACON_TICKS: u64 = 2;
 
 /// The search controller of one robot: the paper's core and the pieces plugged into it.
 #[derive(Debug)]

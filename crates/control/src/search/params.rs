@@ -29,7 +29,8 @@ pub fn arrival_tolerance_m(side_m: f64) -> f64 {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Params {
     // ---- stage 1 ----
-    /// Ticks between consensus broadcasts in stage 1 (and rule (1) updates).
+    /// Ticks of a stage-1 round (a rule (1) update) on a link without delay: the base the
+    /// round length is paced up from ([`crate::search::rounds`]).
     pub consensus_round_ticks: u64,
     /// Ticks between grid broadcasts in stage 2 (naming gossip, late joiners).
     pub beacon_ticks: u64,

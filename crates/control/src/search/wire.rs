@@ -5,6 +5,7 @@
 //! ```text
 //! Beacon  0x31  tick, anchor, flags:u8, pose x,y,heading:f32, grid origin x,y:f32,
 //!               grid angle:f32, origin name i,j (zigzag), leader, leader hops:u8,
+//!               stage-1 round ticks,
 //!               reference origin x,y:f32, reference angle:f32,
 //!               n, n × (id, bearing:i16 1e-4 rad)
 //! Map     0x32  anchor, map entries (lattice codec, version byte first)
@@ -57,6 +58,9 @@ pub struct Beacon {
     /// many hops away it is (the leader's reference spreads hop by hop).
     pub leader: RobotId,
     pub leader_hops: u8,
+    /// Stage 1: the sender's round length in ticks (rounds are paced to the slowest
+    /// link; [`crate::search::rounds`]).
+    pub round_ticks: u64,
     /// Stage 1: the sender's copy of the leader's grid (the reference that picks the
     /// lattice representatives of rule (1)), origin moved near the sender.
     pub ref_origin_x_m: f32,
@@ -191,6 +195,7 @@ fn put_beacon(out: &mut Vec<u8>, b: &Beacon) {
     put_index(out, b.origin_name);
     put_u64(out, u64::from(b.leader));
     out.push(b.leader_hops);
+    put_u64(out, b.round_ticks);
     for v in [b.ref_origin_x_m, b.ref_origin_y_m, b.ref_angle_rad] {
         out.extend_from_slice(&v.to_le_bytes());
     }
@@ -217,6 +222,7 @@ fn take_beacon(bytes: &[u8], pos: &mut usize) -> Option<Beacon> {
     let origin_name = take_index(bytes, pos)?;
     let leader = take_u32(bytes, pos)?;
     let leader_hops = take_byte(bytes, pos)?;
+    let round_ticks = take_u64(bytes, pos).ok()?;
     let mut r = [0f32; 3];
     for v in &mut r {
         *v = take_f32(bytes, pos)?;
@@ -248,6 +254,7 @@ fn take_beacon(bytes: &[u8], pos: &mut usize) -> Option<Beacon> {
         origin_name,
         leader,
         leader_hops,
+        round_ticks,
         ref_origin_x_m: r[0],
         ref_origin_y_m: r[1],
         ref_angle_rad: r[2],
@@ -392,6 +399,7 @@ mod tests {
                 origin_name: VertexIndex::new(-4, 7),
                 leader: 1,
                 leader_hops: 2,
+                round_ticks: 15,
                 ref_origin_x_m: 0.5,
                 ref_origin_y_m: -1.5,
                 ref_angle_rad: 0.3,

@@ -21,13 +21,14 @@ use trisearch_lattice::{Grid, TopoMap, VertexIndex};
 
 use crate::controller::{ControllerContext, ControllerEvent, MissionKind, Phase};
 use crate::observation::{Observation, OdometryPose, RobotId};
-use crate::search::consensus::{History, Leadership, Neighbours};
+use crate::search::consensus::{HISTORY_TICKS, History, Leadership, Neighbours};
 use crate::search::mapping::Mapper;
 use crate::search::mission;
 use crate::search::motion::Limits;
 use crate::search::params::{Params, arrival_tolerance_m, free_margin_m};
 use crate::search::pieces::{Errand, Pieces};
 use crate::search::planner::Plan;
+use crate::search::rounds::RoundClock;
 use crate::search::sharing::Sharer;
 
 /// A target is left at once when a hit is this much closer than the margin to it.
@@ -91,6 +92,8 @@ pub struct Core {
     /// Rounds since the leader last changed.
     pub leader_rounds: u32,
     pub agree_count: u32,
+    /// Stage 1: the round length, paced to the slowest link heard.
+    pub rounds: RoundClock,
     /// Stage 1: since when the robot has not stood on a vertex, and which of the vertices
     /// around it (0 = nearest) it is driving to. A robot that starts in a corner may have
     /// an unreachable nearest vertex; it then tries the next one.
@@ -121,6 +124,7 @@ impl Core {
         };
         // Stage 1 starts from q = own position, θ = own heading (both 0 in odometry).
         let grid = Grid::new(Point2::origin(), 0.0, side_m);
+        let rounds = RoundClock::new(params.consensus_round_ticks, HISTORY_TICKS as u64);
         Core {
             id: context.id,
             limits: Limits {
@@ -153,6 +157,7 @@ impl Core {
             },
             leader_rounds: 0,
             agree_count: 0,
+            rounds,
             off_vertex_since_tick: None,
             stage1_goal_rank: 0,
             history: History::default(),

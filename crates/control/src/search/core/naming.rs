@@ -6,13 +6,13 @@ use trisearch_lattice::lattice_angle_difference;
 
 use crate::controller::Phase;
 use crate::observation::{Observation, RobotId};
-use crate::search::Search;
 use crate::search::consensus::grid_near;
 use crate::search::core::{Core, Mode};
 use crate::search::naming::{self, Adoption};
 use crate::search::pieces::LatticeGap;
 use crate::search::planner::Plan;
 use crate::search::wire::{Beacon, FLAG_SETTLED, Message, NO_ALIGN_HOPS};
+use crate::search::{STAGE1_BEACON_TICKS, Search};
 
 /// Frame samples a settled neighbour needs before its naming is adopted.
 const MIN_NAMING_SAMPLES: u32 = 8;
@@ -25,6 +25,16 @@ impl Search {
             Message::Beacon(beacon) => {
                 if from == core.id {
                     return;
+                }
+                // A settled sender's grid is frozen, so its beacons count whatever their
+                // age (stage 1's average) and say nothing about how long a round must be;
+                // in stage 2 they also queue behind map packets on a capped link.
+                if !stage2 && beacon.flags & FLAG_SETTLED == 0 {
+                    core.rounds.hear(
+                        tick.saturating_sub(beacon.tick),
+                        STAGE1_BEACON_TICKS,
+                        beacon.round_ticks,
+                    );
                 }
                 core.neighbours.receive(
                     core.id,
@@ -141,6 +151,7 @@ impl Search {
             origin_name: name,
             leader: core.leadership.leader,
             leader_hops: core.leadership.hops,
+            round_ticks: core.rounds.ticks(),
             align_hops: self
                 .pieces
                 .align_hops(core, obs.tick)

@@ -8,7 +8,7 @@ use trisearch_lattice::{Grid, VertexIndex, lattice_angle_difference};
 use crate::controller::Phase;
 use crate::observation::{Command, Observation, RobotId};
 use crate::search::Search;
-use crate::search::consensus::{Leadership, rule_one};
+use crate::search::consensus::{Leadership, agrees_with_all, rule_one};
 use crate::search::core::{Core, Mode};
 use crate::search::motion;
 
@@ -32,9 +32,8 @@ impl Search {
     pub(crate) fn consensus_step(&mut self, obs: &Observation) -> Command {
         let tick = obs.tick;
         let here = Core::position(obs);
-        let round = self.core.params.consensus_round_ticks.max(1);
-        let took_from = if tick.is_multiple_of(round) {
-            self.consensus_round(tick, round)
+        let took_from = if self.core.rounds.is_boundary(tick) {
+            self.consensus_round(tick)
         } else {
             None
         };
@@ -83,8 +82,8 @@ impl Search {
 
     /// One round of rule (1); returns the neighbour whose settled grid was taken instead,
     /// if a piece takes those.
-    fn consensus_round(&mut self, tick: u64, round: u64) -> Option<RobotId> {
-        let since = tick.saturating_sub(2 * round);
+    fn consensus_round(&mut self, tick: u64) -> Option<RobotId> {
+        let since = tick.saturating_sub(2 * self.core.rounds.ticks());
         let core = &mut self.core;
         let settled = self
             .pieces
@@ -169,7 +168,8 @@ impl Search {
 }
 
 /// Rule (1) proper: the leader's representatives of every active neighbour's θ and q,
-/// averaged, and the agreement test.
+/// averaged, and the agreement test. With rounds paced to the link (`RoundClock`) each
+/// neighbour's latest value is one of this round unless its beacons of the round were lost.
 fn average_round(core: &mut Core, since: u64) {
     let others: Vec<Grid> = core
         .neighbours
@@ -193,13 +193,13 @@ fn average_round(core: &mut Core, since: u64) {
         .active(since, MIN_FRAME_SAMPLES)
         .all(|(_, n)| n.leader == leader);
     let reference = core.leadership.reference;
-    let (next, agree) = rule_one(
+    let agree = agrees_with_all(
         &core.grid,
         &others,
-        &reference,
         core.params.agree_tol_m,
         core.params.agree_tol_rad,
     );
+    let next = rule_one(&core.grid, &others, &reference);
     // Local agreement alone is not enough: two parts of the team joined by a thin link
     // can each agree internally while still far apart. So the robot must also share its
     // neighbours' leader and agree with the leader's grid as relayed to it (within a
