@@ -1,7 +1,10 @@
 //! What one robot knows of the area it and its team have sensed, from its sonar alone: a
 //! raster in its odometry frame whose cells are *seen* (a sonar ring showed them empty) and
 //! *covered* (they were also within the sensing range r_s of the robot, or a neighbour said
-//! so). A seen cell that is not covered is a hole in the search.
+//! so). A seen cell that is not covered is a hole in the search. So is a cell at the edge of
+//! what the own sonar has seen that no own view came within r_s of (a *frontier* cell): the
+//! sonar's front beams are 20° apart, so down a dead-end corridor a ring sees 2 m at most,
+//! and the corridor's far end is never seen, let alone covered, unless someone drives on.
 //!
 //! The view of one sonar ring is the star-shaped polygon through its echo points (a ray
 //! with no echo ends at the sonar's reach): between two neighbouring transducers the
@@ -26,15 +29,19 @@ const JUMP_M: f64 = 0.8;
 /// Neighbouring transducers farther apart than this leave their sector to the shorter.
 const WIDE_SECTOR_RAD: f64 = 50.0 * std::f64::consts::PI / 180.0;
 
-const SEEN: u8 = 1;
+const SEEN: u16 = 1;
 /// One bit per quarter of a cell: the quarter's centre was within range. A cell is covered
 /// when all four are, so a cell straddling the edge of a sensing disc stays a hole.
-const QUARTERS: [u8; 4] = [2, 4, 8, 16];
-const COVERED: u8 = 2 | 4 | 8 | 16;
+const QUARTERS: [u16; 4] = [2, 4, 8, 16];
+const COVERED: u16 = 2 | 4 | 8 | 16;
 /// Covered by this robot's own view (what it tells its neighbours).
-const OWN: u8 = 32;
+const OWN: u16 = 32;
 /// Given up: a visit meant to cover it did not.
-const DROPPED: u8 = 64;
+const DROPPED: u16 = 64;
+/// Within r_s of one of the own views' centres, whether in view or not.
+const NEAR: u16 = 128;
+/// Shown empty by the own sonar (not only covered by a neighbour's word).
+const OWN_SEEN: u16 = 256;
 /// The quarters' centres, from the cell's centre.
 const QUARTER_OFFSETS_M: [(f64, f64); 4] = [
     (-CELL_M / 4.0, -CELL_M / 4.0),
@@ -68,7 +75,7 @@ pub struct ViewRay {
 /// The seen and covered cells.
 #[derive(Debug, Clone, Default)]
 pub struct SightMap {
-    chunks: BTreeMap<Cell, Box<[u8]>>,
+    chunks: BTreeMap<Cell, Box<[u16]>>,
     /// Cells this robot covered and has not told its neighbours yet.
     untold: Vec<Cell>,
     /// Counts changes of the holes (a cell seen, covered or dropped).
@@ -80,17 +87,17 @@ impl SightMap {
         self.version
     }
 
-    fn flags(&self, c: Cell) -> u8 {
+    fn flags(&self, c: Cell) -> u16 {
         let key = (c.0.div_euclid(CHUNK), c.1.div_euclid(CHUNK));
         self.chunks.get(&key).map_or(0, |chunk| chunk[index(c)])
     }
 
-    fn set(&mut self, c: Cell, flags: u8) -> bool {
+    fn set(&mut self, c: Cell, flags: u16) -> bool {
         let key = (c.0.div_euclid(CHUNK), c.1.div_euclid(CHUNK));
         let chunk = self
             .chunks
             .entry(key)
-            .or_insert_with(|| vec![0u8; (CHUNK * CHUNK) as usize].into_boxed_slice());
+            .or_insert_with(|| vec![0u16; (CHUNK * CHUNK) as usize].into_boxed_slice());
         let cell = &mut chunk[index(c)];
         let fresh = *cell & flags != flags;
         if fresh {
@@ -110,12 +117,12 @@ impl SightMap {
 
     /// Marks what one sonar ring taken from `centre_at` shows: every cell inside the view
     /// is seen, and each quarter of it inside the view and within `covered_m` of the
-    /// centre is covered.
+    /// centre is covered; every cell within `covered_m` of the centre is near.
     pub fn mark_view(&mut self, centre_at: Point2<f64>, rays: &[ViewRay], covered_m: f64) {
         let Some(view) = View::new(rays) else {
             return;
         };
-        let reach_cells = (view.max_reach_m / CELL_M).ceil() as i32 + 1;
+        let reach_cells = (view.max_reach_m.max(covered_m) / CELL_M).ceil() as i32 + 1;
         let (cx, cy) = cell_of(centre_at);
         let ys = (cy - reach_cells, cy + reach_cells);
         let mut changes = Vec::new();
@@ -138,13 +145,14 @@ impl SightMap {
         centre_at: Point2<f64>,
         view: &View,
         covered_m: f64,
-        changes: &mut Vec<(Cell, u8)>,
+        changes: &mut Vec<(Cell, u16)>,
     ) {
-        let mut chunk: Option<(Cell, Option<&[u8]>)> = None;
+        let mut chunk: Option<(Cell, Option<&[u16]>)> = None;
         for y in ys.0..=ys.1 {
             let d = centre((x, y)) - centre_at;
             let rho = d.norm();
-            if rho > view.max_reach_m {
+            let near = if rho <= covered_m { NEAR } else { 0 };
+            if rho > view.max_reach_m && near == 0 {
                 continue;
             }
             let key = (x.div_euclid(CHUNK), y.div_euclid(CHUNK));
@@ -152,18 +160,23 @@ impl SightMap {
                 chunk = Some((key, self.chunks.get(&key).map(|c| &c[..])));
             }
             let before = chunk.and_then(|(_, c)| c).map_or(0, |c| c[index((x, y))]);
-            let mut flags = SEEN;
+            let mut flags = SEEN | OWN_SEEN | near;
             if rho <= covered_m + CELL_M {
                 flags |= View::quarters_within(d, covered_m);
             }
-            if before & flags == flags || rho > view.boundary_m(d.y.atan2(d.x)) - INSIDE_M {
+            if before & flags == flags {
                 continue;
             }
-            changes.push(((x, y), flags));
+            if rho > view.boundary_m(d.y.atan2(d.x)) - INSIDE_M {
+                flags = near;
+            }
+            if before & flags != flags {
+                changes.push(((x, y), flags));
+            }
         }
     }
 
-    fn mark_own(&mut self, c: Cell, flags: u8) {
+    fn mark_own(&mut self, c: Cell, flags: u16) {
         let before = self.flags(c);
         self.set(c, flags);
         let now = before | flags;
@@ -178,7 +191,8 @@ impl SightMap {
         self.set(cell_of(p), SEEN | COVERED);
     }
 
-    /// Gives up the holes within `radius_m` of `p` that `keep` does not keep.
+    /// Gives up the holes (frontier cells included) within `radius_m` of `p` that `keep`
+    /// does not keep.
     pub fn drop_holes_near(
         &mut self,
         p: Point2<f64>,
@@ -192,18 +206,42 @@ impl SightMap {
         }
     }
 
-    /// The holes (seen, not covered, not given up) within `radius_m` of `p`.
+    /// The holes (seen, not covered, not given up) and frontier cells within `radius_m` of
+    /// `p`.
     pub fn holes_near(&self, p: Point2<f64>, radius_m: f64) -> Vec<Cell> {
         let reach = (radius_m / CELL_M).ceil() as i32 + 1;
         let (cx, cy) = cell_of(p);
         let mut found = Vec::new();
         for x in cx - reach..=cx + reach {
             for y in cy - reach..=cy + reach {
-                if is_hole(self.flags((x, y))) && (centre((x, y)) - p).norm() <= radius_m {
-                    found.push((x, y));
+                let c = (x, y);
+                if (is_hole(self.flags(c)) || self.is_frontier(c))
+                    && (centre(c) - p).norm() <= radius_m
+                {
+                    found.push(c);
                 }
             }
         }
+        found
+    }
+
+    /// Whether `c` is a frontier cell: not seen, not near an own view, not given up, next
+    /// to a cell the own sonar showed empty.
+    fn is_frontier(&self, c: Cell) -> bool {
+        self.flags(c) & (SEEN | NEAR | DROPPED) == 0
+            && neighbours4(c).any(|n| self.flags(n) & OWN_SEEN != 0)
+    }
+
+    /// Every frontier cell, in cell order.
+    pub fn frontier(&self) -> Vec<Cell> {
+        let mut found: Vec<Cell> = self
+            .cells_where(|flags| flags & OWN_SEEN != 0)
+            .into_iter()
+            .flat_map(neighbours4)
+            .filter(|c| self.is_frontier(*c))
+            .collect();
+        found.sort_unstable();
+        found.dedup();
         found
     }
 
@@ -217,7 +255,7 @@ impl SightMap {
         self.cells_where(|flags| flags & OWN != 0)
     }
 
-    fn cells_where(&self, keep: impl Fn(u8) -> bool) -> Vec<Cell> {
+    fn cells_where(&self, keep: impl Fn(u16) -> bool) -> Vec<Cell> {
         let mut found = Vec::new();
         for (key, chunk) in &self.chunks {
             for (k, flags) in chunk.iter().enumerate() {
@@ -273,6 +311,11 @@ impl Echoes {
         self.version
     }
 
+    /// Whether `p` lies next to an echo (in a cell of one, or one cell beside it).
+    pub fn next_to(&self, p: Point2<f64>) -> bool {
+        self.cells.contains(&Echoes::cell(p))
+    }
+
     /// Whether the line from `from` to `to` passes no echo, short of its last `end_m`
     /// (the end may lie next to a wall).
     pub fn clear(&self, from: Point2<f64>, to: Point2<f64>, end_m: f64) -> bool {
@@ -291,7 +334,13 @@ impl Echoes {
     }
 }
 
-fn is_hole(flags: u8) -> bool {
+fn neighbours4(c: Cell) -> impl Iterator<Item = Cell> {
+    [(1, 0), (-1, 0), (0, 1), (0, -1)]
+        .into_iter()
+        .map(move |(dx, dy)| (c.0 + dx, c.1 + dy))
+}
+
+fn is_hole(flags: u16) -> bool {
     flags & SEEN != 0 && flags & COVERED != COVERED && flags & DROPPED == 0
 }
 
@@ -328,7 +377,7 @@ impl View {
     /// whose quarter centres lie within `covered_m`. Sight is judged at the cell's centre
     /// only: a cell on a wall has quarters beyond it, which no robot can ever see and which
     /// hold no free space, and would stay a hole for ever.
-    fn quarters_within(d: Vector2<f64>, covered_m: f64) -> u8 {
+    fn quarters_within(d: Vector2<f64>, covered_m: f64) -> u16 {
         QUARTERS
             .iter()
             .zip(QUARTER_OFFSETS_M)
@@ -462,6 +511,55 @@ mod tests {
         );
         assert!(echoes.clear(from, Point2::new(0.95, 0.2), 0.2), "up to it");
         assert!(echoes.clear(from, Point2::new(0.0, 1.5), 0.2), "along it");
+    }
+
+    /// A Pioneer ring (beams at ±10°, ±30°, ±50°, ±90° front and back) on the axis of a
+    /// corridor 0.7 m wide along x: every beam ends on a side wall.
+    fn corridor_rays() -> Vec<ViewRay> {
+        [10.0f64, 30.0, 50.0, 90.0]
+            .iter()
+            .flat_map(|a| [*a, -*a, 180.0 - *a, *a - 180.0])
+            .map(|deg| {
+                let angle_rad = deg.to_radians();
+                ViewRay {
+                    angle_rad,
+                    reach_m: (0.35 / angle_rad.sin().abs()).min(5.0),
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_corridor_beyond_the_front_beams_is_a_frontier_until_someone_drives_on() {
+        let mut map = SightMap::default();
+        map.mark_view(Point2::new(0.0, 0.1), &corridor_rays(), 1.075);
+        // The ±10° beams meet the walls 2 m ahead: nothing beyond is seen, and no hole.
+        let ahead = Point2::new(2.1, 0.1);
+        assert!(!map.seen(ahead) && map.holes().iter().all(|c| centre(*c).x < 2.0));
+        assert!(
+            map.frontier().contains(&cell_of(ahead)),
+            "{:?}",
+            map.frontier()
+        );
+        assert!(
+            !map.holes_near(ahead, 0.05).is_empty(),
+            "a frontier cell is a hole"
+        );
+        // Beside the robot, beyond the side wall, is no frontier: it was within r_s.
+        let behind_wall = Point2::new(0.1, 0.5);
+        assert!(!map.seen(behind_wall));
+        assert!(!map.frontier().contains(&cell_of(behind_wall)));
+        // Driving on 1.5 m pushes the frontier on.
+        map.mark_view(Point2::new(1.5, 0.1), &corridor_rays(), 1.075);
+        assert!(map.seen(ahead) && !map.frontier().contains(&cell_of(ahead)));
+        assert!(map.frontier().contains(&cell_of(Point2::new(3.5, 0.1))));
+    }
+
+    #[test]
+    fn what_only_a_neighbour_covered_makes_no_frontier() {
+        let mut map = SightMap::default();
+        map.mark_covered_by_team(Point2::new(5.1, 5.1));
+        assert!(map.frontier().is_empty());
     }
 
     #[test]

@@ -124,12 +124,19 @@ impl FillHoles {
     }
 
     /// The holes worth a trip: not within reach of a vertex rule (4) still wants (its
-    /// visit will cover them).
-    fn open_holes(&self, core: &Core, tick: u64) -> Vec<Cell> {
+    /// visit will cover them). Frontier cells count where neither an echo (next to the
+    /// cell's centre: a corridor's side walls are 0.25 m from its middle) nor the raster
+    /// says wall: a wall seen from afar leaves gaps between its echoes.
+    fn open_holes(&self, core: &Core, nav: Option<&NavMap>, tick: u64) -> Vec<Cell> {
         let rule = core.goal_rule(tick);
+        let frontier = self.sight.frontier().into_iter().filter(|c| {
+            let p = centre(*c);
+            !self.echoes.next_to(p) && nav.is_none_or(|n| !n.blocked(p))
+        });
         self.sight
             .holes()
             .into_iter()
+            .chain(frontier)
             .filter(|c| {
                 !core
                     .grid
@@ -315,7 +322,7 @@ impl Piece for FillHoles {
             return None;
         }
         let nav = ctx.pieces.raster();
-        let spots = self.viewpoints_of(nav, &self.open_holes(ctx.core, ctx.tick));
+        let spots = self.viewpoints_of(nav, &self.open_holes(ctx.core, nav, ctx.tick));
         let found = nearest_spot(nav, ctx.here, &spots);
         if found.is_none() {
             *self.nothing_at.borrow_mut() = Some(versions);
@@ -409,6 +416,46 @@ mod tests {
         }
     }
 
+    /// A robot at the origin on the axis of a corridor 0.7 m wide along x, its Pioneer
+    /// ring (±10°, ±30°, ±50°, ±90° front and back) ending on the side walls or, before
+    /// them, on an end wall at `end_x_m`.
+    fn corridor_ring(context: &ControllerContext, end_x_m: f64) -> Observation {
+        let sonar = [10.0f64, 30.0, 50.0, 90.0]
+            .iter()
+            .flat_map(|a| [*a, -*a, 180.0 - *a, *a - 180.0])
+            .map(|deg| {
+                let a = deg.to_radians();
+                let side_m = 0.35 / a.sin().abs();
+                let end_m = if a.cos() > 0.0 {
+                    end_x_m / a.cos()
+                } else {
+                    f64::INFINITY
+                };
+                SonarReading {
+                    bearing_rad: a,
+                    range_m: (side_m.min(end_m) - context.radius_m).min(context.sonar_max_range_m),
+                }
+            })
+            .collect();
+        Observation {
+            sonar,
+            ..open_ring(1, 0.0)
+        }
+    }
+
+    #[test]
+    fn the_corridor_beyond_the_front_beams_is_worth_a_trip_unless_an_echo_walls_it() {
+        let context = context(MissionKind::Explore);
+        let core = core(MissionKind::Explore);
+        let ahead = Point2::new(2.1, 0.1);
+        let mut holes = FillHoles::new(&context);
+        // Open or closed 2.2 m ahead, the ring cannot tell: its front beams end on the sides.
+        holes.on_sensed(&core, &corridor_ring(&context, 2.2));
+        assert!(holes.open_holes(&core, None, 10).contains(&cell_of(ahead)));
+        holes.echoes.record(ahead);
+        assert!(!holes.open_holes(&core, None, 10).contains(&cell_of(ahead)));
+    }
+
     fn piece(mission: MissionKind) -> FillHoles {
         FillHoles::new(&context(mission))
     }
@@ -498,9 +545,9 @@ mod tests {
         let mut core = core(MissionKind::Explore);
         let mut holes = piece(MissionKind::Explore);
         holes.on_sensed(&core, &open_ring(1, 0.0));
-        let all = holes.open_holes(&core, 10).len();
+        let all = holes.open_holes(&core, None, 10).len();
         core.map.insert_detected(v(1, 0));
-        let left = holes.open_holes(&core, 10);
+        let left = holes.open_holes(&core, None, 10);
         assert!(left.len() < all);
         let vertex = core.grid.point(v(1, 0));
         assert!(
