@@ -7,9 +7,9 @@
 use e2e_support::{run_trisearch, shipped_worlds_dir};
 use serde_json::Value;
 
-/// Seeds 1–3 end at 576, 897 and 327 s (docs/algorithm.md, "Filling the holes": seed 2's
-/// tail is two robots stuck in the corridor long after the area was sensed). The limit is
-/// what a user may expect of a room this size, not a margin fitted to the slowest seed.
+/// Seeds 1–3 end at 461, 415 and 761 s (docs/algorithm.md, "Filling the holes" and
+/// "Localisation"). The limit is what a user may expect of a room this size, not a margin
+/// fitted to the slowest seed.
 const TIME_LIMIT_S: &str = "900";
 
 /// The run's area coverage and whether it ended by itself.

@@ -14,6 +14,7 @@ pub mod calibration;
 pub mod consensus;
 pub mod core;
 pub mod coverage;
+pub mod localisation;
 pub mod mapping;
 pub mod mission;
 pub mod motion;

@@ -22,8 +22,12 @@ impl Piece for Calibration {
         "calibration"
     }
 
-    fn believed_odometry(&mut self, obs: &Observation) -> Option<OdometryPose> {
-        Some(self.0.update(&obs.odometry, &obs.sonar, &obs.neighbours))
+    fn believed_odometry(
+        &mut self,
+        odometry: &OdometryPose,
+        obs: &Observation,
+    ) -> Option<OdometryPose> {
+        Some(self.0.update(odometry, &obs.sonar, &obs.neighbours))
     }
 }
 
@@ -51,7 +55,7 @@ mod tests {
                 targets: Vec::new(),
             };
             let expected = reference.update(&obs.odometry, &obs.sonar, &obs.neighbours);
-            assert_eq!(piece.believed_odometry(&obs), Some(expected));
+            assert_eq!(piece.believed_odometry(&obs.odometry, &obs), Some(expected));
         }
     }
 }

@@ -26,6 +26,7 @@ mod planning;
 mod random_neighbour;
 mod replanning;
 mod retries;
+mod scan_match;
 mod slack;
 mod stage1;
 mod stalest_patrol;
@@ -159,8 +160,13 @@ pub trait Piece: std::fmt::Debug + Send {
 
     // ---------------- what the robot believes ----------------
 
-    /// The odometry pose the robot should believe this tick (None: the raw one).
-    fn believed_odometry(&mut self, _obs: &Observation) -> Option<OdometryPose> {
+    /// The odometry pose the robot should believe this tick, given `odometry`, what the
+    /// pieces before this one made of the raw one (None: `odometry` as it is).
+    fn believed_odometry(
+        &mut self,
+        _odometry: &OdometryPose,
+        _obs: &Observation,
+    ) -> Option<OdometryPose> {
         None
     }
     /// The robot-private raster of inflated sonar hits, if this piece keeps one.
@@ -414,13 +420,17 @@ pub fn names() -> Vec<&'static str> {
 /// `trisearch-holes`: [`TRISEARCH`] with `fill-holes` (issue 15), which is tried after the
 /// fallbacks that visit vertices. Kept out of `trisearch` until it ends its searches as
 /// reliably (docs/algorithm.md, "Filling the holes").
-const HOLES: (&str, Make) = ("fill-holes", fill_holes::make);
-const HOLES_AFTER: &str = "sweep-edges";
+/// `scan-match` (localisation from the sonar) goes with it for now, after `calibration`,
+/// whose corrected odometry it corrects further.
+const HOLES: &[(&str, (&str, Make))] = &[
+    ("calibration", ("scan-match", scan_match::make)),
+    ("sweep-edges", ("fill-holes", fill_holes::make)),
+];
 
 /// The names `--without` takes for `trisearch-holes`.
 pub fn names_with_holes() -> Vec<&'static str> {
     let mut all = names();
-    all.push(HOLES.0);
+    all.extend(HOLES.iter().map(|(_, (name, _))| *name));
     all
 }
 
@@ -448,8 +458,10 @@ impl Pieces {
             if !without.contains(name) {
                 pieces.push(make(context));
             }
-            if *name == HOLES_AFTER && !without.contains(&HOLES.0) {
-                pieces.push((HOLES.1)(context));
+            for (after, (extra, make_extra)) in HOLES {
+                if after == name && !without.contains(extra) {
+                    pieces.push(make_extra(context));
+                }
             }
         }
         Pieces(pieces)
@@ -477,8 +489,12 @@ impl Pieces {
         self.0.iter_mut().find_map(|p| p.raster_mut())
     }
 
+    /// Each piece's belief in turn, from the raw odometry (None: no piece changed it).
     pub fn believed_odometry(&mut self, obs: &Observation) -> Option<OdometryPose> {
-        self.0.iter_mut().find_map(|p| p.believed_odometry(obs))
+        self.0.iter_mut().fold(None, |so_far, p| {
+            p.believed_odometry(so_far.as_ref().unwrap_or(&obs.odometry), obs)
+                .or(so_far)
+        })
     }
 
     pub fn on_sensed(&mut self, core: &Core, obs: &Observation) {
