@@ -22,6 +22,7 @@ use nalgebra::{Point2, Vector2};
 use trisearch_lattice::normalize_angle;
 
 use crate::observation::{NeighbourReading, OdometryPose, SonarReading};
+use crate::search::mapping::ROBOT_ECHO_EXTRA_M;
 
 /// Side of a reference bucket.
 const CELL_M: f64 = 0.1;
@@ -52,8 +53,6 @@ const MAX_RESIDUAL_M: f64 = 0.03;
 const MIN_SPREAD_RATIO: f64 = 0.05;
 /// Echoes farther than this are not used (their angle error grows with range).
 const MAX_ECHO_M: f64 = 3.0;
-/// Echoes this close to a sensed robot (centre) are that robot, not a wall.
-const ROBOT_ECHO_M: f64 = 0.6;
 /// Most reference buckets kept (13 km of wall, under 20 MiB). Past it no echo joins a new
 /// bucket, so that the memory is bounded whatever the belief does.
 pub const MAX_REFERENCE_CELLS: usize = 1 << 17;
@@ -72,10 +71,10 @@ impl Correction {
     };
 
     fn apply(&self, pose: &OdometryPose) -> OdometryPose {
-        let (s, c) = self.angle_rad.sin_cos();
+        let p = rotate(Vector2::new(pose.x_m, pose.y_m), self.angle_rad) + self.shift;
         OdometryPose {
-            x_m: c * pose.x_m - s * pose.y_m + self.shift.x,
-            y_m: s * pose.x_m + c * pose.y_m + self.shift.y,
+            x_m: p.x,
+            y_m: p.y,
             heading_rad: normalize_angle(pose.heading_rad + self.angle_rad),
         }
     }
@@ -252,7 +251,12 @@ impl ScanMatcher {
             .filter(|s| s.range_m.is_finite() && s.bearing_rad.is_finite())
             .filter(|s| s.range_m < self.max_range_m.min(MAX_ECHO_M) - 1e-6)
             .map(|s| direction(s.bearing_rad) * (self.radius_m + s.range_m))
-            .filter(|e| robots.iter().all(|r| (e - r).norm() >= ROBOT_ECHO_M))
+            // Echoes this close to a sensed robot's centre are that robot (as in map making).
+            .filter(|e| {
+                robots
+                    .iter()
+                    .all(|r| (e - r).norm() >= self.radius_m + ROBOT_ECHO_EXTRA_M)
+            })
             .collect()
     }
 

@@ -28,7 +28,7 @@ use crate::search::navigation::NavMap;
 /// Side of a hit bucket, metres.
 const CELL_M: f64 = 0.5;
 /// Hits within this distance of a sensed robot (centre) are that robot, not a wall.
-const ROBOT_ECHO_EXTRA_M: f64 = 0.35;
+pub const ROBOT_ECHO_EXTRA_M: f64 = 0.35;
 /// A hit this close to one already kept is the same spot.
 const DUPLICATE_HIT_M: f64 = 0.03;
 /// Most hit buckets kept (0.5 m each: 16 384 m² along walls). Past it the quarter of the

@@ -15,6 +15,7 @@ use crate::controller::{ControllerContext, MissionKind, Phase};
 use crate::observation::{Observation, RobotId};
 use crate::search::core::Core;
 use crate::search::coverage::{CELL_M, Cell, Echoes, SightMap, ViewRay, cell_of, centre};
+use crate::search::mapping::ROBOT_ECHO_EXTRA_M;
 use crate::search::navigation::NavMap;
 use crate::search::params::free_margin_m;
 use crate::search::pieces::{Choosing, Errand, Fallback, Piece};
@@ -34,8 +35,6 @@ const VIEWPOINT_DIRECTIONS: usize = 12;
 /// A sight line to a hole is checked against the own echoes up to this far from the hole
 /// (the hole itself may touch a wall, and the echoes are widened by a cell).
 const SIGHT_END_M: f64 = 0.25;
-/// Echoes this close to a neighbour (centre) are that robot, not a wall (as in map making).
-const ROBOT_ECHO_EXTRA_M: f64 = 0.35;
 /// Covered cells per packet.
 const POINTS_PER_PACKET: usize = 96;
 

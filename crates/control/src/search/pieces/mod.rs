@@ -422,7 +422,8 @@ pub fn names() -> Vec<&'static str> {
 /// reliably (docs/algorithm.md, "Filling the holes").
 /// `scan-match` (localisation from the sonar) goes with it for now, after `calibration`,
 /// whose corrected odometry it corrects further.
-const HOLES: &[(&str, (&str, Make))] = &[
+/// Each entry: the piece of [`TRISEARCH`] it follows, and the piece.
+const WITH_HOLES: &[(&str, (&str, Make))] = &[
     ("calibration", ("scan-match", scan_match::make)),
     ("sweep-edges", ("fill-holes", fill_holes::make)),
 ];
@@ -430,7 +431,7 @@ const HOLES: &[(&str, (&str, Make))] = &[
 /// The names `--without` takes for `trisearch-holes`.
 pub fn names_with_holes() -> Vec<&'static str> {
     let mut all = names();
-    all.extend(HOLES.iter().map(|(_, (name, _))| *name));
+    all.extend(WITH_HOLES.iter().map(|(_, (name, _))| *name));
     all
 }
 
@@ -458,7 +459,7 @@ impl Pieces {
             if !without.contains(name) {
                 pieces.push(make(context));
             }
-            for (after, (extra, make_extra)) in HOLES {
+            for (after, (extra, make_extra)) in WITH_HOLES {
                 if after == name && !without.contains(extra) {
                     pieces.push(make_extra(context));
                 }
