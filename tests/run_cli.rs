@@ -412,8 +412,22 @@ fn bench_quick_writes_every_figure() {
     );
     assert_figures(&sweep["phases"], &PHASES, &report);
     let handshake = report["handshake"].as_array().expect("handshake rows");
-    // Each size with the scheduler waking every robot, and with the wake chains.
-    assert_eq!(column(handshake, "threads"), [15, 15, 100, 100], "{report}");
+    let mut sizes = column(handshake, "threads");
+    sizes.dedup();
+    assert_eq!(sizes, [3, 15, 100], "{report}");
+    for size in [3, 15, 100] {
+        let rows: Vec<&Value> = handshake.iter().filter(|r| r["threads"] == size).collect();
+        // The scheduler waking every robot, and the wake chains.
+        assert_eq!(rows[0]["wake_chains"], 0, "{report}");
+        assert_ne!(rows[1]["wake_chains"], 0, "{report}");
+        // A team that spins is measured parking at once too, to show what the spin saves.
+        if rows[0]["spins"] == true {
+            assert_eq!(rows.len(), 3, "{report}");
+            assert_eq!(rows[2]["spins"], false, "{report}");
+        } else {
+            assert_eq!(rows.len(), 2, "{report}");
+        }
+    }
     for row in handshake {
         assert_figures(row, &["us_per_robot_tick", "tick_ms", "spawn_s"], &report);
     }

@@ -8,6 +8,7 @@ use trisearch_control::{Algorithm, ControllerContext, Observation, algorithm};
 use trisearch_sim::PhysicsConfig;
 use trisearch_sim::floor::{FloorTimes, run_floor};
 use trisearch_sim::scheduler::agents::{AgentOptions, AgentPool};
+use trisearch_sim::scheduler::waiting::Waiting;
 use trisearch_sim::scheduler::{PhaseTimes, RunOptions, RunOutcome, controller_context, run};
 use trisearch_world::World;
 
@@ -171,7 +172,7 @@ fn run_sweep(sweep: &TableOne) -> Result<Vec<SweepRun>, Failure> {
                 while let Some(&(chosen, robots, seed)) =
                     jobs.get(next.fetch_add(1, std::sync::atomic::Ordering::SeqCst))
                 {
-                    let result = sweep_run(chosen, robots, seed, sweep.time_limit_s);
+                    let result = sweep_run(chosen, robots, seed, sweep);
                     if let Ok(mut all) = results.lock() {
                         all.push(result);
                     }
@@ -191,10 +192,11 @@ fn sweep_run(
     chosen: &'static Algorithm,
     robots: u32,
     seed: u64,
-    time_limit_s: Option<f64>,
+    sweep: &TableOne,
 ) -> Result<SweepRun, String> {
-    let world = paper_528(robots, seed, time_limit_s)?;
-    let report = run(&world, &RunOptions::new(chosen)).map_err(|e| e.to_string())?;
+    let world = paper_528(robots, seed, sweep.time_limit_s)?;
+    let options = RunOptions::new(chosen).with_runs_at_once(sweep.jobs);
+    let report = run(&world, &options).map_err(|e| e.to_string())?;
     Ok(SweepRun {
         robots,
         finished: matches!(
@@ -253,6 +255,8 @@ pub struct HandshakeRow {
     pub threads: usize,
     /// Robots each robot thread wakes (0: the scheduler wakes every robot itself).
     pub wake_chains: usize,
+    /// Whether the threads spin a little before parking (`trisearch_sim::scheduler::waiting`).
+    pub spins: bool,
     pub ticks: u64,
     /// Starting the threads, seconds.
     pub spawn_s: f64,
@@ -269,6 +273,7 @@ pub fn measure_handshake(
     threads: usize,
     ticks: u64,
     wake_chains: usize,
+    waiting: Waiting,
 ) -> Result<HandshakeRow, String> {
     let idle = algorithm("idle").ok_or("the idle baseline is missing from this build")?;
     let world = paper_528(1, 1, None)?;
@@ -279,6 +284,7 @@ pub fn measure_handshake(
     let spawned = Instant::now();
     let options = AgentOptions {
         wake_chains,
+        waiting: Some(waiting),
         ..AgentOptions::default()
     };
     let mut pool = AgentPool::spawn(idle.factory, contexts, options).map_err(|e| e.to_string())?;
@@ -306,6 +312,7 @@ pub fn measure_handshake(
     Ok(HandshakeRow {
         threads,
         wake_chains,
+        spins: waiting.spins(),
         ticks,
         spawn_s,
         wall_s,

@@ -18,6 +18,7 @@ mod worlds;
 
 use trisearch_control::{Algorithm, algorithm};
 use trisearch_sim::scheduler::agents::wake_chains_per_core;
+use trisearch_sim::scheduler::waiting::Waiting;
 
 use crate::args::{BenchArgs, BenchPart};
 use crate::failure::{Failure, emit_line};
@@ -53,7 +54,7 @@ impl Suite {
                 sweep_robots: vec![1, 2],
                 sweep_seeds: 1,
                 sweep_time_limit_s: Some(5.0),
-                handshake_threads: vec![15, 100],
+                handshake_threads: vec![3, 15, 100],
                 handshake_ticks: 10,
                 parts: Vec::new(),
             }
@@ -66,7 +67,7 @@ impl Suite {
                 sweep_robots: (1..=15).collect(),
                 sweep_seeds: 10,
                 sweep_time_limit_s: None,
-                handshake_threads: vec![1000, 3000, 10_000],
+                handshake_threads: vec![3, 15, 1000, 3000, 10_000],
                 handshake_ticks: 100,
                 parts: Vec::new(),
             }
@@ -96,6 +97,19 @@ pub struct BenchReport {
     pub sweep: Option<SweepRow>,
     pub handshake: Vec<HandshakeRow>,
     pub targets: Vec<Target>,
+}
+
+/// The handshake's ways at one thread count: the scheduler waking everyone and the wake
+/// chains, both waiting as a run of that size does; for a team that spins, the wake
+/// chains parking at once too, to show what the spin saves.
+fn handshake_variants(threads: usize) -> Vec<(usize, Waiting)> {
+    let cores = wake_chains_per_core();
+    let waiting = Waiting::for_team(threads, cores, 1);
+    let mut variants = vec![(0, waiting), (cores, waiting)];
+    if waiting.spins() {
+        variants.push((cores, Waiting::PARK));
+    }
+    variants
 }
 
 pub fn main(args: &BenchArgs) -> Result<(), Failure> {
@@ -129,8 +143,8 @@ pub fn main(args: &BenchArgs) -> Result<(), Failure> {
     }
     if suite.runs(BenchPart::Handshake) {
         for &threads in &suite.handshake_threads {
-            for chains in [0, wake_chains_per_core()] {
-                let row = measure_handshake(threads, suite.handshake_ticks, chains);
+            for (chains, waiting) in handshake_variants(threads) {
+                let row = measure_handshake(threads, suite.handshake_ticks, chains, waiting);
                 report.handshake.push(row.map_err(failed)?);
             }
             progress(args, &format!("handshake, {threads} threads"));

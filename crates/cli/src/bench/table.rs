@@ -118,12 +118,13 @@ pub fn table(report: &BenchReport) -> String {
         ));
     }
     out.push_str(&phase_table(report));
-    out.push_str("\n| handshake alone: threads | wake chains | ticks | µs/robot/tick | ms/tick | CPU s | spawn s | peak MB |\n|---|---|---|---|---|---|---|---|\n");
+    out.push_str("\n| handshake alone: threads | wake chains | waiting | ticks | µs/robot/tick | ms/tick | CPU s | spawn s | peak MB |\n|---|---|---|---|---|---|---|---|---|\n");
     for row in &report.handshake {
         out.push_str(&format!(
-            "| {} | {} | {} | {:.2} | {:.2} | {} | {:.2} | {} |\n",
+            "| {} | {} | {} | {} | {:.2} | {:.2} | {} | {:.2} | {} |\n",
             row.threads,
             chains_text(row.wake_chains),
+            if row.spins { "spin, then park" } else { "park" },
             row.ticks,
             row.us_per_robot_tick,
             row.tick_ms,

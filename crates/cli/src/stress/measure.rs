@@ -91,8 +91,9 @@ pub fn run_one(
     world: &World,
     algorithm: &'static Algorithm,
     planned: &PlannedRun,
+    runs_at_once: usize,
 ) -> Result<RunFigures, String> {
-    let mut options = RunOptions::new(algorithm);
+    let mut options = RunOptions::new(algorithm).with_runs_at_once(runs_at_once);
     options.timeline = true;
     let report = run(world, &options).map_err(|e| e.to_string())?;
     let heal_s = world

@@ -118,7 +118,7 @@ fn carry_out(
             planned.scenario,
             timing,
         )
-        .and_then(|world| run_one(&world, algorithm, planned));
+        .and_then(|world| run_one(&world, algorithm, planned, args.jobs));
         if let Ok(mut all) = results.lock() {
             all[*index] = Some(outcome);
         }

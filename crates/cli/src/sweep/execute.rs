@@ -50,7 +50,8 @@ pub fn on_workers<T: Sync>(jobs: usize, items: &[T], work: &(dyn Fn(&T) + Sync))
 fn run_one(args: &SweepArgs, planned: &PlannedRun) -> Outcome {
     let world = load(args, planned.robots, planned.seed).map_err(|d| d.to_string())?;
     let chosen = resolve(&planned.algorithm)?;
-    let report = run(&world, &RunOptions::new(chosen)).map_err(|e| e.to_string())?;
+    let options = RunOptions::new(chosen).with_runs_at_once(args.jobs);
+    let report = run(&world, &options).map_err(|e| e.to_string())?;
     let mut summary = Summary::new(&report, &world);
     // The sweep's world with this row's team size and seed: not repeated on every line.
     summary.config = serde_json::Value::Null;

@@ -14,8 +14,10 @@
 //! panic message and ends, and the robot is marked failed; the others go on (a failed
 //! robot is in no chain again).
 //!
-//! Waking is `Thread::unpark` on a generation counter: a robot thread parks until its
+//! Waking is `Thread::unpark` on a generation counter: a robot thread waits until its
 //! mailbox's generation moves, so a wake-up that comes before the thread parks is not lost.
+//! How it waits, a short spin first or parking at once, depends on the team's size
+//! ([`Waiting`]).
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::atomic::{AtomicU32, AtomicU64, AtomicUsize, Ordering};
@@ -29,6 +31,7 @@ use trisearch_control::{
 };
 
 use crate::SimError;
+use crate::scheduler::waiting::Waiting;
 
 /// Stack of each robot thread. Controllers keep their maps on the heap (the search
 /// controller's planning is iterative: Dijkstra over a bucket queue, no recursion), so a
@@ -53,6 +56,11 @@ pub struct AgentOptions {
     /// How many wake chains run at once; 0: the scheduler wakes every robot itself, one
     /// by one (for comparison in `trisearch bench`).
     pub wake_chains: usize,
+    /// How the threads wait for their turn; None: [`Waiting::for_team`] with the team's
+    /// size, the machine's cores and `runs_at_once`.
+    pub waiting: Option<Waiting>,
+    /// How many runs share the machine's cores (a sweep's `--jobs`).
+    pub runs_at_once: usize,
 }
 
 impl Default for AgentOptions {
@@ -60,6 +68,8 @@ impl Default for AgentOptions {
         AgentOptions {
             timing_jitter_us: 0,
             wake_chains: wake_chains_per_core(),
+            waiting: None,
+            runs_at_once: 1,
         }
     }
 }
@@ -108,6 +118,7 @@ struct Shared {
     missing: AtomicUsize,
     /// The thread waiting for the replies.
     scheduler: Mutex<Option<Thread>>,
+    waiting: Waiting,
 }
 
 impl Shared {
@@ -150,11 +161,10 @@ impl Shared {
         }
     }
 
-    /// Parks the calling (scheduler) thread until every reply of the tick is in.
+    /// Waits (the scheduler thread) until every reply of the tick is in.
     fn wait_for_replies(&self) {
-        while self.missing.load(Ordering::Acquire) > 0 {
-            std::thread::park();
-        }
+        self.waiting
+            .until(|| self.missing.load(Ordering::Acquire) == 0);
     }
 }
 
@@ -195,10 +205,14 @@ impl AgentPool {
         contexts: Vec<ControllerContext>,
         options: AgentOptions,
     ) -> Result<AgentPool, SimError> {
+        let waiting = options.waiting.unwrap_or_else(|| {
+            Waiting::for_team(contexts.len(), wake_chains_per_core(), options.runs_at_once)
+        });
         let shared = Arc::new(Shared {
             mailboxes: contexts.iter().map(|_| Mailbox::default()).collect(),
             order: contexts.iter().map(|_| AtomicU32::new(0)).collect(),
             chains: options.wake_chains,
+            waiting,
             ..Shared::default()
         });
         let mut pool = AgentPool {
@@ -375,19 +389,26 @@ fn thread_cpu_time() -> Duration {
     Duration::new(t.tv_sec as u64, t.tv_nsec as u32)
 }
 
-/// Parks until robot `index`'s mailbox holds a request newer than `seen`, and takes it.
+/// Waits until robot `index`'s mailbox holds a request newer than `seen`, and takes it
+/// (None: the mailbox was poisoned).
 fn next_request(shared: &Shared, index: usize, seen: &mut u64) -> Option<Request> {
     let mailbox = &shared.mailboxes[index];
-    loop {
+    let mut request = None;
+    shared.waiting.until(|| {
         let generation = mailbox.generation.load(Ordering::Acquire);
-        if generation != *seen {
-            *seen = generation;
-            if let Some(request) = mailbox.request.lock().ok()?.take() {
-                return Some(request);
-            }
+        if generation == *seen {
+            return false;
         }
-        std::thread::park();
-    }
+        *seen = generation;
+        match mailbox.request.lock() {
+            Ok(mut slot) => {
+                request = slot.take();
+                request.is_some()
+            }
+            Err(_) => true,
+        }
+    });
+    request
 }
 
 fn robot_thread(

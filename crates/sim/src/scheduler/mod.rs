@@ -6,6 +6,7 @@ pub mod context;
 pub mod faults;
 pub mod run;
 pub mod timings;
+pub mod waiting;
 
 pub use crate::metrics::{GridScore, VertexSummary};
 pub use run::{

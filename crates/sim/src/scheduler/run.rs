@@ -51,6 +51,13 @@ impl RunOptions {
             timeline: false,
         }
     }
+
+    /// The same options for a run that shares the machine's cores with `runs_at_once - 1`
+    /// others (a sweep's `--jobs`): its threads then wait as such a run should.
+    pub fn with_runs_at_once(mut self, runs_at_once: usize) -> RunOptions {
+        self.agents.runs_at_once = runs_at_once;
+        self
+    }
 }
 
 /// Area coverage (of the searchable area) at which an `explore` search counts as complete.
