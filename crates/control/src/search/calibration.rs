@@ -148,10 +148,23 @@ impl ScaleCalibration {
             self.pairs = neighbouring_pairs(sonar);
             self.runs = vec![None; self.pairs.len()];
         }
+        // Each reading is in two pairs and each neighbour is tested against every echo:
+        // their points are computed once a tick.
+        let robots: Vec<Point2<f64>> = neighbours
+            .iter()
+            .map(|n| {
+                Point2::new(
+                    n.range_m * n.bearing_rad.cos(),
+                    n.range_m * n.bearing_rad.sin(),
+                )
+            })
+            .collect();
+        let echoes: Vec<Option<Point2<f64>>> =
+            sonar.iter().map(|s| self.wall_echo(s, &robots)).collect();
         for pair in 0..self.pairs.len() {
             let (a, b) = self.pairs[pair];
-            let sighting = match (sonar.get(a), sonar.get(b)) {
-                (Some(a), Some(b)) => self.sight(a, b, neighbours),
+            let sighting = match (echoes.get(a), echoes.get(b)) {
+                (Some(Some(a)), Some(Some(b))) => sight(*a, *b),
                 _ => None,
             };
             self.advance(pair, sighting, raw.heading_rad, step, steady);
@@ -234,50 +247,43 @@ impl ScaleCalibration {
         1.0
     }
 
-    /// The wall seen by transducers `a` and `b`, if both echo off the same flat surface
-    /// facing the robot's axis.
-    fn sight(
-        &self,
-        a: &SonarReading,
-        b: &SonarReading,
-        neighbours: &[NeighbourReading],
-    ) -> Option<WallSighting> {
-        let point = |s: &SonarReading| -> Option<Point2<f64>> {
-            let echo = s.range_m.is_finite()
-                && s.bearing_rad.is_finite()
-                && s.range_m < self.sonar_max_m - 1e-6
-                && s.range_m <= MAX_RANGE_M;
-            if !echo {
-                return None;
-            }
-            let reach = self.radius_m + s.range_m;
-            let p = Point2::new(reach * s.bearing_rad.cos(), reach * s.bearing_rad.sin());
-            let off_robot = neighbours.iter().all(|n| {
-                let q = Point2::new(
-                    n.range_m * n.bearing_rad.cos(),
-                    n.range_m * n.bearing_rad.sin(),
-                );
-                (p - q).norm() >= self.radius_m + ROBOT_ECHO_M
-            });
-            off_robot.then_some(p)
-        };
-        let (pa, pb) = (point(a)?, point(b)?);
-        let span = pb - pa;
-        if span.norm() < MIN_SPAN_M {
+    /// Where reading `s` echoed, in the body frame, if it echoed off something other than
+    /// the robots at `robots` (body frame) within the range calibration trusts.
+    fn wall_echo(&self, s: &SonarReading, robots: &[Point2<f64>]) -> Option<Point2<f64>> {
+        let echo = s.range_m.is_finite()
+            && s.bearing_rad.is_finite()
+            && s.range_m < self.sonar_max_m - 1e-6
+            && s.range_m <= MAX_RANGE_M;
+        if !echo {
             return None;
         }
-        let mut normal = Vector2::new(-span.y, span.x) / span.norm();
-        if normal.dot(&pa.coords) < 0.0 {
-            normal = -normal;
-        }
-        if normal.x.abs() < MIN_FACING_COS {
-            return None;
-        }
-        Some(WallSighting {
-            distance_m: normal.dot(&pa.coords),
-            normal_body_rad: normal.y.atan2(normal.x),
-        })
+        let reach = self.radius_m + s.range_m;
+        let p = Point2::new(reach * s.bearing_rad.cos(), reach * s.bearing_rad.sin());
+        let off_robot = robots
+            .iter()
+            .all(|q| (p - q).norm() >= self.radius_m + ROBOT_ECHO_M);
+        off_robot.then_some(p)
     }
+}
+
+/// The wall through the echoes `pa` and `pb` of two neighbouring transducers (body frame),
+/// if they span enough of it and it faces the robot's axis.
+fn sight(pa: Point2<f64>, pb: Point2<f64>) -> Option<WallSighting> {
+    let span = pb - pa;
+    if span.norm() < MIN_SPAN_M {
+        return None;
+    }
+    let mut normal = Vector2::new(-span.y, span.x) / span.norm();
+    if normal.dot(&pa.coords) < 0.0 {
+        normal = -normal;
+    }
+    if normal.x.abs() < MIN_FACING_COS {
+        return None;
+    }
+    Some(WallSighting {
+        distance_m: normal.dot(&pa.coords),
+        normal_body_rad: normal.y.atan2(normal.x),
+    })
 }
 
 /// Pairs of transducers with neighbouring directions (the Pioneer's duplicated side

@@ -39,11 +39,48 @@ pub const MAX_HIT_BUCKETS: usize = 65_536;
 
 #[derive(Debug, Clone, Copy)]
 struct Ray {
-    tick: u64,
     origin: Point2<f64>,
     direction: Vector2<f64>,
     /// Free length along the ray from its origin.
     free_m: f64,
+}
+
+/// The rays of one tick: each starts `reach_m` from `centre`, and none is free for longer
+/// than `longest_free_m`.
+#[derive(Debug, Clone)]
+struct RayGroup {
+    tick: u64,
+    centre: Point2<f64>,
+    reach_m: f64,
+    longest_free_m: f64,
+    rays: Vec<Ray>,
+}
+
+/// Slack on the bound of [`RayGroup::may_evidence`], far above the rounding of the ray
+/// test's few operations on lengths of metres.
+const BOUND_SLACK_M: f64 = 1e-6;
+
+impl RayGroup {
+    /// False only when no ray of the group can evidence `v` (see [`Ray::evidences`]): a
+    /// ray that does runs at least sqrt(D² − w²) along itself to pass within w of v, where
+    /// D ≥ |v − centre| − reach is the distance from its origin, and must be free for the
+    /// margin beyond. Lets a survey skip a tick's rays with one test instead of sixteen.
+    fn may_evidence(&self, v: Point2<f64>, margin_m: f64, width_m: f64) -> bool {
+        let from_origin_m = ((v - self.centre).norm() - self.reach_m).max(0.0);
+        let along_m = (from_origin_m * from_origin_m - width_m * width_m)
+            .max(0.0)
+            .sqrt();
+        along_m + margin_m <= self.longest_free_m + BOUND_SLACK_M
+    }
+}
+
+impl Ray {
+    /// Whether the ray passed within `width_m` of `v` and was free for `margin_m` beyond.
+    fn evidences(&self, v: Point2<f64>, margin_m: f64, width_m: f64) -> bool {
+        let d = v - self.origin;
+        let t = d.dot(&self.direction);
+        t > 0.0 && t + margin_m <= self.free_m && (d - self.direction * t).norm() <= width_m
+    }
 }
 
 /// What the sonar says about one candidate.
@@ -63,7 +100,7 @@ pub enum Verdict {
 /// Rays and hits.
 #[derive(Debug, Clone, Default)]
 pub struct Mapper {
-    rays: VecDeque<Ray>,
+    rays: VecDeque<RayGroup>,
     hits: BTreeMap<(i32, i32), VecDeque<Point2<f64>>>,
 }
 
@@ -101,7 +138,7 @@ impl Mapper {
         while self
             .rays
             .front()
-            .is_some_and(|r| r.tick + memory_ticks < tick)
+            .is_some_and(|g| g.tick + memory_ticks < tick)
         {
             self.rays.pop_front();
         }
@@ -114,6 +151,13 @@ impl Mapper {
                 centre + Vector2::new(a.cos(), a.sin()) * n.range_m
             })
             .collect();
+        let mut group = RayGroup {
+            tick,
+            centre,
+            reach_m: radius_m,
+            longest_free_m: 0.0,
+            rays: Vec::with_capacity(sonar.len()),
+        };
         for reading in sonar {
             if !(reading.range_m.is_finite() && reading.bearing_rad.is_finite()) {
                 continue;
@@ -128,15 +172,19 @@ impl Mapper {
                 .any(|r| (hit - r).norm() < radius_m + ROBOT_ECHO_EXTRA_M);
             // An echo off a robot says nothing about the space behind it; it still proves
             // the space before it empty.
-            self.rays.push_back(Ray {
-                tick,
+            let free_m = reading.range_m.max(0.0);
+            group.longest_free_m = group.longest_free_m.max(free_m);
+            group.rays.push(Ray {
                 origin,
                 direction,
-                free_m: reading.range_m.max(0.0),
+                free_m,
             });
             if echo && !robot_echo {
                 self.keep_hit(hit, hits_per_cell, nav.as_deref_mut());
             }
+        }
+        if !group.rays.is_empty() {
+            self.rays.push_back(group);
         }
     }
 
@@ -193,31 +241,23 @@ impl Mapper {
         self.hits.len()
     }
 
-    /// The distance from segment a–b to the nearest recorded hit, up to `limit_m`.
-    fn clearance_of_segment(&self, a: Point2<f64>, b: Point2<f64>, limit_m: f64) -> f64 {
+    /// Whether a recorded hit lies within `distance_m` of segment a–b (a point when a = b).
+    pub fn hit_near_segment(&self, a: Point2<f64>, b: Point2<f64>, distance_m: f64) -> bool {
         // A margin derived from a tiny robot's radius can be negative (or NaN): no hit is
         // nearer than that, and the window below would be inverted (a BTreeMap range with
         // its start after its end panics).
-        if limit_m.is_nan() || limit_m <= 0.0 {
-            return limit_m;
+        if distance_m.is_nan() || distance_m <= 0.0 {
+            return false;
         }
-        let lo = Point2::new(a.x.min(b.x) - limit_m, a.y.min(b.y) - limit_m);
-        let hi = Point2::new(a.x.max(b.x) + limit_m, a.y.max(b.y) + limit_m);
+        let lo = Point2::new(a.x.min(b.x) - distance_m, a.y.min(b.y) - distance_m);
+        let hi = Point2::new(a.x.max(b.x) + distance_m, a.y.max(b.y) + distance_m);
         let (c0, c1) = (cell_of(lo), cell_of(hi));
-        let mut best = limit_m;
-        for cx in c0.0..=c1.0 {
-            for (_, bucket) in self.hits.range((cx, c0.1)..=(cx, c1.1)) {
-                for h in bucket {
-                    best = best.min(point_segment_distance(*h, a, b));
-                }
-            }
-        }
-        best
-    }
-
-    /// Whether a recorded hit lies within `distance_m` of segment a–b (a point when a = b).
-    pub fn hit_near_segment(&self, a: Point2<f64>, b: Point2<f64>, distance_m: f64) -> bool {
-        self.clearance_of_segment(a, b, distance_m) < distance_m
+        (c0.0..=c1.0).any(|cx| {
+            self.hits
+                .range((cx, c0.1)..=(cx, c1.1))
+                .flat_map(|(_, bucket)| bucket)
+                .any(|h| point_segment_distance(*h, a, b) < distance_m)
+        })
     }
 
     /// The verdict on vertex `candidate` seen from a robot standing at `from`: the vertex
@@ -236,12 +276,12 @@ impl Mapper {
             return Verdict::Blocked;
         }
         let occluded = self.hit_near_segment(from, v, edge_margin_m);
-        let evidenced = self.rays.iter().any(|ray| {
-            let d = v - ray.origin;
-            let t = d.dot(&ray.direction);
-            t > 0.0
-                && t + margin_m <= ray.free_m
-                && (d - ray.direction * t).norm() <= evidence_width_m
+        let evidenced = self.rays.iter().any(|group| {
+            group.may_evidence(v, margin_m, evidence_width_m)
+                && group
+                    .rays
+                    .iter()
+                    .any(|ray| ray.evidences(v, margin_m, evidence_width_m))
         });
         match (evidenced, occluded) {
             (true, false) => Verdict::Free,
@@ -304,6 +344,50 @@ pub const LOOKS_PER_VERTEX: usize = 6;
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rand::{RngExt, SeedableRng};
+    use rand_pcg::Pcg64;
+
+    /// A tick's rays skipped by the group bound never hold the evidence a ray-by-ray test
+    /// would find: the bound only saves work. Random rings and candidates, many seeds.
+    #[test]
+    fn skipping_a_tick_of_rays_never_loses_evidence() {
+        let mut skipped = 0;
+        for seed in 0..200u64 {
+            let mut rng = Pcg64::seed_from_u64(seed);
+            let centre = Point2::new(rng.random_range(-5.0..5.0), rng.random_range(-5.0..5.0));
+            let reach_m = rng.random_range(0.0..0.5);
+            let rays: Vec<Ray> = (0..16)
+                .map(|_| {
+                    let a: f64 = rng.random_range(-3.2..3.2);
+                    let direction = Vector2::new(a.cos(), a.sin());
+                    Ray {
+                        origin: centre + direction * reach_m,
+                        direction,
+                        free_m: rng.random_range(0.0..5.0),
+                    }
+                })
+                .collect();
+            let group = RayGroup {
+                tick: 0,
+                centre,
+                reach_m,
+                longest_free_m: rays.iter().map(|r| r.free_m).fold(0.0, f64::max),
+                rays,
+            };
+            for _ in 0..200 {
+                let v = Point2::new(rng.random_range(-8.0..8.0), rng.random_range(-8.0..8.0));
+                let (margin_m, width_m) = (rng.random_range(0.0..0.8), rng.random_range(0.0..0.6));
+                let evidenced = group.rays.iter().any(|r| r.evidences(v, margin_m, width_m));
+                let may = group.may_evidence(v, margin_m, width_m);
+                assert!(
+                    may || !evidenced,
+                    "seed {seed}: v {v:?}, margin {margin_m}, width {width_m}"
+                );
+                skipped += usize::from(!may);
+            }
+        }
+        assert!(skipped > 1000, "the bound skips something: {skipped}");
+    }
 
     #[test]
     fn a_non_positive_distance_finds_no_hit_and_does_not_panic() {

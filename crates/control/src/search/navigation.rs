@@ -127,24 +127,40 @@ impl NavMap {
         }
         let reach = (self.inflate_m / CELL_M).ceil() as i32 + 1;
         let c = cell_of(hit);
+        let inflate_m = self.inflate_m;
+        let NavMap {
+            chunks,
+            bounds,
+            version,
+            ..
+        } = self;
+        // The chunk of the last cell, looked up again only when the chunk changes: a
+        // stamp covers up to a hundred cells in a few chunks.
+        let mut current: Option<(Cell, &mut Box<[u16]>)> = None;
         for dx in -reach..=reach {
             for dy in -reach..=reach {
                 let cell = (c.0 + dx, c.1 + dy);
-                if (centre(cell) - hit).norm() > self.inflate_m {
+                if (centre(cell) - hit).norm() > inflate_m {
                     continue;
                 }
                 let key = (cell.0.div_euclid(CHUNK), cell.1.div_euclid(CHUNK));
-                if !self.chunks.contains_key(&key) {
-                    if delta < 0 {
-                        // A hit whose chunk was forgotten: nothing to remove.
-                        continue;
+                if current.as_ref().is_none_or(|(k, _)| *k != key) {
+                    current = None;
+                    if !chunks.contains_key(&key) {
+                        if delta < 0 {
+                            // A hit whose chunk was forgotten: nothing to remove.
+                            continue;
+                        }
+                        make_room(chunks, bounds, version, key);
                     }
-                    self.make_room(key);
+                    let chunk = chunks
+                        .entry(key)
+                        .or_insert_with(|| vec![0u16; (CHUNK * CHUNK) as usize].into_boxed_slice());
+                    current = Some((key, chunk));
                 }
-                let chunk = self
-                    .chunks
-                    .entry(key)
-                    .or_insert_with(|| vec![0u16; (CHUNK * CHUNK) as usize].into_boxed_slice());
+                let Some((_, chunk)) = current.as_mut() else {
+                    continue;
+                };
                 let k = (cell.1.rem_euclid(CHUNK) * CHUNK + cell.0.rem_euclid(CHUNK)) as usize;
                 let was_blocked = chunk[k] > 0;
                 chunk[k] = if delta >= 0 {
@@ -152,52 +168,19 @@ impl NavMap {
                 } else {
                     chunk[k].saturating_sub(1)
                 };
-                let bounds = Some(match self.bounds {
+                let grown = Some(match *bounds {
                     None => (cell, cell),
                     Some((lo, hi)) => (
                         (lo.0.min(cell.0), lo.1.min(cell.1)),
                         (hi.0.max(cell.0), hi.1.max(cell.1)),
                     ),
                 });
-                if was_blocked != (chunk[k] > 0) || bounds != self.bounds {
-                    self.version += 1;
+                if was_blocked != (chunk[k] > 0) || grown != *bounds {
+                    *version += 1;
                 }
-                self.bounds = bounds;
+                *bounds = grown;
             }
         }
-    }
-
-    /// Before a new chunk at `key`: at [`MAX_CHUNKS`], forgets the quarter of the chunks
-    /// farthest from it (a batch, so that the sort is paid once per MAX_CHUNKS / 4 new
-    /// chunks), and shrinks the bounds to the chunks kept.
-    fn make_room(&mut self, key: Cell) {
-        if self.chunks.len() < MAX_CHUNKS {
-            return;
-        }
-        let far = |k: &Cell| {
-            let (dx, dy) = (i64::from(k.0 - key.0), i64::from(k.1 - key.1));
-            dx * dx + dy * dy
-        };
-        let mut keys: Vec<Cell> = self.chunks.keys().copied().collect();
-        // Farthest first; ties in key order, so forgetting stays deterministic.
-        keys.sort_by_key(|k| (std::cmp::Reverse(far(k)), *k));
-        for k in keys.iter().take(MAX_CHUNKS / 4) {
-            self.chunks.remove(k);
-        }
-        self.version += 1;
-        self.bounds = self.chunks.keys().fold(None, |bounds, k| {
-            let (lo, hi) = (
-                (k.0 * CHUNK, k.1 * CHUNK),
-                (k.0 * CHUNK + CHUNK - 1, k.1 * CHUNK + CHUNK - 1),
-            );
-            Some(match bounds {
-                None => (lo, hi),
-                Some((a, b)) => (
-                    (a.0.min(lo.0), a.1.min(lo.1)),
-                    (b.0.max(hi.0), b.1.max(hi.1)),
-                ),
-            })
-        });
     }
 
     /// Changes of what a search over the raster sees, so far.
@@ -362,6 +345,44 @@ impl NavMap {
                 .all(|dy| (-escape..=escape).all(|dx| !self.blocked_cell((s.0 + dx, s.1 + dy))))
         })
     }
+}
+
+/// Before a new chunk at `key` of a raster's `chunks`: at [`MAX_CHUNKS`], forgets the quarter of the chunks
+/// farthest from it (a batch, so that the sort is paid once per MAX_CHUNKS / 4 new
+/// chunks), and shrinks the bounds to the chunks kept.
+fn make_room(
+    chunks: &mut BTreeMap<Cell, Box<[u16]>>,
+    bounds: &mut Option<(Cell, Cell)>,
+    version: &mut u64,
+    key: Cell,
+) {
+    if chunks.len() < MAX_CHUNKS {
+        return;
+    }
+    let far = |k: &Cell| {
+        let (dx, dy) = (i64::from(k.0 - key.0), i64::from(k.1 - key.1));
+        dx * dx + dy * dy
+    };
+    let mut keys: Vec<Cell> = chunks.keys().copied().collect();
+    // Farthest first; ties in key order, so forgetting stays deterministic.
+    keys.sort_by_key(|k| (std::cmp::Reverse(far(k)), *k));
+    for k in keys.iter().take(MAX_CHUNKS / 4) {
+        chunks.remove(k);
+    }
+    *version += 1;
+    *bounds = chunks.keys().fold(None, |bounds, k| {
+        let (lo, hi) = (
+            (k.0 * CHUNK, k.1 * CHUNK),
+            (k.0 * CHUNK + CHUNK - 1, k.1 * CHUNK + CHUNK - 1),
+        );
+        Some(match bounds {
+            None => (lo, hi),
+            Some((a, b)) => (
+                (a.0.min(lo.0), a.1.min(lo.1)),
+                (b.0.max(hi.0), b.1.max(hi.1)),
+            ),
+        })
+    });
 }
 
 /// The planning window's corners (cells): the hits' `bounds`, the start cell `s` and the
