@@ -6,7 +6,7 @@ use e2e_support::run_trisearch;
 use serde_json::Value;
 
 /// Keys `--json` promises (issue 4), in the order they are printed.
-const KEYS: [&str; 36] = [
+const KEYS: [&str; 39] = [
     "world",
     "seed",
     "robots",
@@ -37,6 +37,9 @@ const KEYS: [&str; 36] = [
     "targets_found",
     "target_times_s",
     "distance_m",
+    "belief_error_m",
+    "belief_error_mean_m",
+    "belief_error_max_m",
     "collisions",
     "packets",
     "failed_robots",

@@ -103,6 +103,44 @@ fn check_trajectory(dir: &Path, robots: usize) {
     }
 }
 
+/// The summary's belief error at the end is, robot by robot, the distance between the
+/// true and the believed position of the trajectory's last row; its mean and largest agree.
+fn check_belief_error(dir: &Path, stdout: &Value, robots: usize) {
+    let rows = csv_rows(
+        &read(dir, "trajectory.csv"),
+        TRAJECTORY_HEADER,
+        "trajectory.csv",
+    );
+    let errors: Vec<f64> = stdout["belief_error_m"]
+        .as_array()
+        .expect("belief_error_m")
+        .iter()
+        .map(|e| e.as_f64().expect("a number"))
+        .collect();
+    assert_eq!(errors.len(), robots, "{stdout}");
+    for (row, error) in rows[rows.len() - robots..].iter().zip(&errors) {
+        let (x, y) = (number(&row[2], "x_m"), number(&row[3], "y_m"));
+        let (bx, by) = (number(&row[5], "belief_x_m"), number(&row[6], "belief_y_m"));
+        let from_trajectory = (x - bx).hypot(y - by);
+        assert!(
+            (from_trajectory - error).abs() < 0.01,
+            "robot {}: {error} m in the summary, {from_trajectory} m in the trajectory",
+            row[1]
+        );
+    }
+    let mean = errors.iter().sum::<f64>() / robots as f64;
+    let max = errors.iter().copied().fold(0.0, f64::max);
+    let field = |key: &str| stdout[key].as_f64().expect(key);
+    assert!(
+        (field("belief_error_mean_m") - mean).abs() < 0.002,
+        "{stdout}"
+    );
+    assert!(
+        (field("belief_error_max_m") - max).abs() < 0.002,
+        "{stdout}"
+    );
+}
+
 fn check_coverage(dir: &Path) {
     let rows = csv_rows(&read(dir, "coverage.csv"), COVERAGE_HEADER, "coverage.csv");
     for row in rows {
@@ -185,6 +223,7 @@ fn check_every_file(dir: &Path, stdout: &Value) -> Vec<Value> {
     let robots = stdout["robots"].as_u64().expect("robots") as usize;
     check_summary_and_config(dir, stdout);
     check_trajectory(dir, robots);
+    check_belief_error(dir, stdout, robots);
     check_coverage(dir);
     check_figure(dir, robots);
     check_replay(dir);

@@ -153,6 +153,11 @@ pub struct Summary {
     pub idleness_mean_s: Option<f64>,
     pub idleness_worst_s: Option<f64>,
     pub distance_m: Vec<f64>,
+    /// Per robot, how far its belief (its own estimate, else its odometry) lies from its
+    /// true position at the end, metres; and the mean and the largest of these.
+    pub belief_error_m: Vec<f64>,
+    pub belief_error_mean_m: Option<f64>,
+    pub belief_error_max_m: Option<f64>,
     /// Contacts of robots with walls (`robot_wall`) and with each other (`robot_robot`).
     pub collisions: ContactCounts,
     pub packets: PacketSummary,
@@ -162,6 +167,16 @@ pub struct Summary {
     pub real_time_factor: f64,
     /// The world as run, every default filled in: save it as a file to rerun this run.
     pub config: serde_json::Value,
+}
+
+/// The mean of `values`; None when there are none.
+fn mean(values: &[f64]) -> Option<f64> {
+    (!values.is_empty()).then(|| values.iter().sum::<f64>() / values.len() as f64)
+}
+
+/// A length for a person: `0.12 m`, or `—` when there is none.
+fn metres(value: Option<f64>) -> String {
+    value.map_or_else(|| "—".to_owned(), |m| format!("{m:.2} m"))
 }
 
 /// Rounds a fraction down for printing, so that a figure just below a threshold (0.99895
@@ -230,6 +245,14 @@ impl Summary {
                 .filter(|_| patrol)
                 .map(|v| round(v.idleness_worst_s, 1)),
             distance_m: report.distance_m.iter().map(|d| round(*d, 2)).collect(),
+            belief_error_m: report.belief_error_m.iter().map(|e| round(*e, 3)).collect(),
+            belief_error_mean_m: mean(&report.belief_error_m).map(|e| round(e, 3)),
+            belief_error_max_m: report
+                .belief_error_m
+                .iter()
+                .copied()
+                .reduce(f64::max)
+                .map(|e| round(e, 3)),
             collisions: report.contacts,
             packets: PacketSummary::new(&report.radio),
             failed_robots: report.failed_robots.clone(),
@@ -363,6 +386,11 @@ impl Summary {
             format!(
                 "  distance   {total_m:.1} m in all, {:.1} m per robot",
                 total_m / self.robots.max(1) as f64
+            ),
+            format!(
+                "  belief     {} from the truth at the end, mean; {} at worst",
+                metres(self.belief_error_mean_m),
+                metres(self.belief_error_max_m)
             ),
             format!(
                 "  contacts   robot–wall {}, robot–robot {}",

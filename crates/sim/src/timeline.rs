@@ -12,6 +12,7 @@ use trisearch_lattice::{Frame2, Grid};
 use trisearch_world::geometry::bounding_box;
 use trisearch_world::{Point, Pose, World};
 
+use crate::metrics::belief::{in_world, odometry_frame};
 use crate::metrics::{grid_in_world, same_grid};
 use crate::radio::RobotRadioStats;
 
@@ -76,7 +77,7 @@ impl Timeline {
     pub fn new(world: &World) -> Timeline {
         let robots = world.robot_poses.len();
         Timeline {
-            starts: world.robot_poses.iter().map(frame_of).collect(),
+            starts: world.robot_poses.iter().map(odometry_frame).collect(),
             region_box: bounding_box(&world.region.vertices),
             beliefs: Vec::new(),
             stages: Vec::new(),
@@ -228,10 +229,6 @@ impl Timeline {
     }
 }
 
-fn frame_of(pose: &Pose) -> Frame2 {
-    Frame2::from_pose(pose.x_m, pose.y_m, pose.heading_rad)
-}
-
 fn pose_of(frame: &Frame2) -> Pose {
     let origin = frame.apply_point(Point::origin());
     Pose {
@@ -244,9 +241,7 @@ fn pose_of(frame: &Frame2) -> Pose {
 /// An odometry-frame pose (None: the frame's origin) in world coordinates: the odometry
 /// frame's origin and x-axis are the robot's true start pose.
 fn belief_at(start: &Frame2, pose: Option<OdometryPose>) -> [f32; 3] {
-    let pose = pose.unwrap_or_default();
-    let p = start.apply_point(Point::new(pose.x_m, pose.y_m));
-    let heading = start.apply_angle(pose.heading_rad);
+    let (p, heading) = in_world(start, &pose.unwrap_or_default());
     [p.x as f32, p.y as f32, heading as f32]
 }
 

@@ -1,8 +1,10 @@
 //! Ground-truth metrics of a run, computed by the simulator from the world and the true
 //! poses alone, never by the robots and never from a controller's parameters: area coverage
-//! of the searchable area, target detection times, vertex coverage grid by grid.
+//! of the searchable area, target detection times, vertex coverage grid by grid, and how
+//! far each robot's belief lies from the truth.
 
 pub mod area;
+pub mod belief;
 pub mod grids;
 pub mod scoring;
 pub mod targets;

@@ -20,6 +20,7 @@ use trisearch_world::{Mission, Point, World};
 
 use crate::arena::Arena;
 use crate::error::SimError;
+use crate::metrics::belief::belief_errors_m;
 use crate::metrics::{
     AreaCoverage, TargetLog, VertexSummary, distinct_grids, grid_in_world, score_vertices,
 };
@@ -66,6 +67,8 @@ pub struct RunContext<'w> {
     commands: Vec<Command>,
     listening: Vec<bool>,
     telemetry: Vec<Telemetry>,
+    /// The odometry each robot last observed (its belief when its controller reports none).
+    last_odometry: Vec<OdometryPose>,
     /// Each robot's grid as it ended stage 1 (the grid count is taken from these).
     stage1_grids: Vec<Option<Grid>>,
     /// What the output files need beyond the report (`RunOptions::timeline`).
@@ -130,6 +133,7 @@ impl<'w> RunContext<'w> {
             commands: vec![Command::STOP; robots],
             listening: vec![true; robots],
             telemetry: vec![Telemetry::default(); robots],
+            last_odometry: vec![OdometryPose::default(); robots],
             stage1_grids: vec![None; robots],
             timeline: options.timeline.then(|| Timeline::new(world)),
             timings: PhaseTimes::default(),
@@ -262,6 +266,7 @@ impl<'w> RunContext<'w> {
         let work = (0..self.robots())
             .map(|id| {
                 self.agents.is_running(id as RobotId).then(|| {
+                    self.last_odometry[id] = self.observations[id].odometry;
                     (
                         std::mem::take(&mut self.observations[id]),
                         std::mem::take(&mut self.inboxes[id]),
@@ -341,6 +346,7 @@ impl<'w> RunContext<'w> {
         let mut clock = Instant::now();
         let sim_time_s = self.tick as f64 * self.tick_s;
         self.last_samples(sim_time_s);
+        let belief_error_m = self.belief_errors_m();
         self.timings.metrics_s += lap(&mut clock);
         self.timings.controllers_s = self.agents.controller_time().as_secs_f64();
         drop(self.agents); // joins every robot thread before the report is assembled
@@ -399,12 +405,27 @@ impl<'w> RunContext<'w> {
                 .then(|| distinct_grids(world, &stage1_world_grids).len()),
             grids_final: vertices.as_ref().map(|v| v.grids.len()),
             vertices,
+            belief_error_m,
             recorder: self.arena.recorder().clone(),
             coverage_map: self.timeline.is_some().then(|| self.coverage.map()),
             timeline: self.timeline,
             wall_time_s: started.elapsed().as_secs_f64(),
             timings: self.timings,
         })
+    }
+}
+
+impl RunContext<'_> {
+    /// Per robot, how far its last belief lies from where it stands at the end: the belief
+    /// it reported in its last step, after which the physics moved it at most one tick.
+    fn belief_errors_m(&self) -> Vec<f64> {
+        let beliefs: Vec<OdometryPose> = self
+            .telemetry
+            .iter()
+            .zip(&self.last_odometry)
+            .map(|(t, odometry)| t.belief.unwrap_or(*odometry))
+            .collect();
+        belief_errors_m(&self.world.robot_poses, &beliefs, self.arena.positions())
     }
 }
 

@@ -137,6 +137,9 @@ pub struct RunReport {
     pub grids_final: Option<usize>,
     /// Ground-truth vertex coverage, grid by grid (None without a grid).
     pub vertices: Option<VertexSummary>,
+    /// Per robot, the distance from its belief at the end to its true position, metres
+    /// (`metrics::belief`).
+    pub belief_error_m: Vec<f64>,
     pub recorder: Recorder,
     /// Every coverage cell's outcome (with [`RunOptions::timeline`]).
     pub coverage_map: Option<CoverageMap>,
