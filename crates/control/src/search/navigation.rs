@@ -347,9 +347,9 @@ impl NavMap {
     }
 }
 
-/// Before a new chunk at `key` of a raster's `chunks`: at [`MAX_CHUNKS`], forgets the quarter of the chunks
-/// farthest from it (a batch, so that the sort is paid once per MAX_CHUNKS / 4 new
-/// chunks), and shrinks the bounds to the chunks kept.
+/// Before a new chunk at `key` of a raster's `chunks`: at [`MAX_CHUNKS`], forgets the
+/// quarter of the chunks farthest from it (a batch, so that the sort is paid once per
+/// MAX_CHUNKS / 4 new chunks), and shrinks the bounds to the chunks kept.
 fn make_room(
     chunks: &mut BTreeMap<Cell, Box<[u16]>>,
     bounds: &mut Option<(Cell, Cell)>,

@@ -166,10 +166,10 @@ impl<'w> RunContext<'w> {
         }
         self.medium.deliver(self.tick, &mut self.inboxes);
         self.timings.radio_s += lap(&mut clock);
-        let odometry = self.begin_timeline_tick();
+        self.begin_timeline_tick();
         let outcomes = self.exchange()?;
         self.timings.exchange_s += lap(&mut clock);
-        self.apply_replies(outcomes, &odometry);
+        self.apply_replies(outcomes);
         self.timings.radio_s += lap(&mut clock);
         self.applied.sync(&self.faults, &mut self.arena)?;
         self.timings.faults_s += lap(&mut clock);
@@ -226,25 +226,18 @@ impl<'w> RunContext<'w> {
         }
     }
 
-    /// The timeline's row for this tick, with every robot's observed odometry (the belief
-    /// of a controller that reports none of its own).
-    fn begin_timeline_tick(&mut self) -> Vec<OdometryPose> {
-        let Some(timeline) = &mut self.timeline else {
-            return Vec::new();
-        };
-        timeline.begin_tick(self.tick);
-        self.observations.iter().map(|o| o.odometry).collect()
+    /// Opens the timeline's row for this tick.
+    fn begin_timeline_tick(&mut self) {
+        if let Some(timeline) = &mut self.timeline {
+            timeline.begin_tick(self.tick);
+        }
     }
 
-    fn record_step(
-        &mut self,
-        robot: RobotId,
-        odometry: &[OdometryPose],
-        telemetry: &Telemetry,
-        events: Vec<ControllerEvent>,
-    ) {
+    /// A stepped robot's report into the timeline, with the odometry it observed this tick
+    /// (the belief of a controller that reports none of its own).
+    fn record_step(&mut self, robot: RobotId, telemetry: &Telemetry, events: Vec<ControllerEvent>) {
         if let Some(timeline) = &mut self.timeline {
-            let observed = odometry.get(robot as usize).copied().unwrap_or_default();
+            let observed = self.last_odometry[robot as usize];
             timeline.record_step(self.tick, robot, observed, telemetry, events);
         }
     }
@@ -279,13 +272,13 @@ impl<'w> RunContext<'w> {
 
     /// The robots' replies applied in robot-id order: commands for the physics, outboxes to
     /// the medium.
-    fn apply_replies(&mut self, outcomes: Vec<Outcome>, odometry: &[OdometryPose]) {
+    fn apply_replies(&mut self, outcomes: Vec<Outcome>) {
         for (id, outcome) in outcomes.into_iter().enumerate() {
             self.commands[id] = Command::STOP;
             match outcome {
                 Outcome::Stepped(reply, reported, events) => {
                     let robot = id as RobotId;
-                    self.record_step(robot, odometry, &reported, events);
+                    self.record_step(robot, &reported, events);
                     if self.stage1_grids[id].is_none() {
                         self.stage1_grids[id] = reported.grid;
                     }
@@ -339,6 +332,18 @@ impl<'w> RunContext<'w> {
             .filter(|&id| !self.faults.is_crashed(id))
             .all(|id| self.telemetry[id as usize].phase == Phase::Finished);
         (self.world.mission == Mission::Explore && finished).then_some(RunOutcome::Complete)
+    }
+
+    /// Per robot, how far its last belief lies from where it stands at the end: the belief
+    /// it reported in its last step, after which the physics moved it at most one tick.
+    fn belief_errors_m(&self) -> Vec<f64> {
+        let beliefs: Vec<OdometryPose> = self
+            .telemetry
+            .iter()
+            .zip(&self.last_odometry)
+            .map(|(t, odometry)| t.belief.unwrap_or(*odometry))
+            .collect();
+        belief_errors_m(&self.world.robot_poses, &beliefs, self.arena.positions())
     }
 
     /// Joins the robot threads and scores the run against the ground truth.
@@ -412,20 +417,6 @@ impl<'w> RunContext<'w> {
             wall_time_s: started.elapsed().as_secs_f64(),
             timings: self.timings,
         })
-    }
-}
-
-impl RunContext<'_> {
-    /// Per robot, how far its last belief lies from where it stands at the end: the belief
-    /// it reported in its last step, after which the physics moved it at most one tick.
-    fn belief_errors_m(&self) -> Vec<f64> {
-        let beliefs: Vec<OdometryPose> = self
-            .telemetry
-            .iter()
-            .zip(&self.last_odometry)
-            .map(|(t, odometry)| t.belief.unwrap_or(*odometry))
-            .collect();
-        belief_errors_m(&self.world.robot_poses, &beliefs, self.arena.positions())
     }
 }
 
