@@ -27,9 +27,18 @@ pub const MAX_ROBOTS: u32 = 10_000;
 /// Why random placement failed.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct PlacementFailure {
+    /// The most robots one round placed.
     pub placed: usize,
+    /// Draws per round.
     pub attempts: usize,
+    pub rounds: usize,
 }
+
+/// Passes random placement makes, each from an empty area with the stream's next draws.
+/// Why: random sequential placement jams well below the densest packing, and whether it
+/// jams depends on its first few draws, so a fresh pass often succeeds where one failed.
+/// The first pass is the whole of the old placement, so a team it placed keeps its poses.
+pub const PLACEMENT_ROUNDS: usize = 8;
 
 /// Random draws allowed for a team of `count`.
 pub fn attempt_budget(count: usize) -> usize {
@@ -148,24 +157,43 @@ pub fn place_random_in(
 ) -> Result<Vec<Pose>, PlacementFailure> {
     let mut rng = placement_rng(seed);
     let candidates = Candidates::new(world, area);
+    let budget = attempt_budget(count);
+    let mut most_placed = 0;
+    for _ in 0..PLACEMENT_ROUNDS {
+        match one_round(world, &candidates, count, radius_m, budget, &mut rng) {
+            Ok(poses) => return Ok(poses),
+            Err(placed) => most_placed = most_placed.max(placed),
+        }
+    }
+    Err(PlacementFailure {
+        placed: most_placed,
+        attempts: budget,
+        rounds: PLACEMENT_ROUNDS,
+    })
+}
+
+/// One pass of random sequential placement from an empty area: `count` poses, or how many
+/// were placed when `budget` draws ran out.
+fn one_round(
+    world: &World,
+    candidates: &Candidates<'_>,
+    count: usize,
+    radius_m: f64,
+    budget: usize,
+    rng: &mut Pcg64,
+) -> Result<Vec<Pose>, usize> {
     let wall_clearance = radius_m + WALL_GAP_M;
     let spacing = spacing_m(radius_m);
-    let budget = attempt_budget(count);
     let mut poses: Vec<Pose> = Vec::with_capacity(count);
     let mut buckets = Buckets {
         cell_m: spacing,
         cells: HashMap::new(),
     };
-    let mut attempts = 0;
-    while poses.len() < count {
-        if attempts >= budget {
-            return Err(PlacementFailure {
-                placed: poses.len(),
-                attempts,
-            });
+    for _ in 0..budget {
+        if poses.len() == count {
+            break;
         }
-        attempts += 1;
-        let (p, heading) = candidates.draw(&mut rng);
+        let (p, heading) = candidates.draw(rng);
         let far_from_walls = candidates.admits(p) && world.clearance(p) >= wall_clearance;
         let in_range_of_team = poses.is_empty()
             || poses
@@ -180,7 +208,11 @@ pub fn place_random_in(
             });
         }
     }
-    Ok(poses)
+    if poses.len() == count {
+        Ok(poses)
+    } else {
+        Err(poses.len())
+    }
 }
 
 /// Most robots of `radius_m` whose centres could lie in `area` at all: discs of half the

@@ -210,3 +210,27 @@ fn every_problem_is_reported_not_only_the_first() {
     }
     assert_eq!(error.len(), 6, "{rendered}");
 }
+
+/// lab-rooms' start area holds 15 robots only near the densest packing, where one pass of
+/// random placement can jam (seed 8 did); every seed of a 15-robot sweep must be placed.
+#[test]
+fn a_crowded_start_area_is_placed_at_every_seed() {
+    let text = world_text("lab-rooms").replace("\"count\": 3", "\"count\": 15");
+    for seed in 1u64..=20 {
+        let mut f = parse_str(&text, "lab-rooms").unwrap_or_else(|d| panic!("{d}"));
+        f.seed = Some(seed);
+        let world = World::from_file(f).unwrap_or_else(|d| panic!("seed {seed}: {d}"));
+        assert_eq!(world.robot_poses.len(), 15, "seed {seed}");
+        let spacing = trisearch_world::placement::spacing_m(world.robot.radius_m);
+        for (i, a) in world.robot_poses.iter().enumerate() {
+            assert!(
+                (0.4..=8.0).contains(&a.x_m) && (0.4..=1.6).contains(&a.y_m),
+                "seed {seed}: robot {i} outside the start area"
+            );
+            for b in &world.robot_poses[..i] {
+                let d = (p(a.x_m, a.y_m) - p(b.x_m, b.y_m)).norm();
+                assert!(d >= spacing - 1e-9, "seed {seed}: robots {d} m apart");
+            }
+        }
+    }
+}

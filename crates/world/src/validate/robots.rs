@@ -152,10 +152,11 @@ fn random_anywhere(
             problems.push(Problem::new(
                 "robots.count",
                 format!(
-                    "cannot place {count} robots of radius {radius_m} m in the free space ({:.1} m²) with {WALL_GAP_M} m from walls, {ROBOT_GAP_M} m between robots and each within comm_range_m ({} m) of another: only {} placed after {} random tries (seed {}); use fewer robots or give explicit `poses`",
+                    "cannot place {count} robots of radius {radius_m} m in the free space ({:.1} m²) with {WALL_GAP_M} m from walls, {ROBOT_GAP_M} m between robots and each within comm_range_m ({} m) of another: at most {} placed in each of {} passes of {} random tries (seed {}); use fewer robots or give explicit `poses`",
                     free_m2,
                     world.comm_range_m,
                     failure.placed,
+                    failure.rounds,
                     failure.attempts,
                     world.seed
                 ),

@@ -47,8 +47,8 @@ pub(crate) fn place(
             problems.push(Problem::new(
                 PATH,
                 format!(
-                    "cannot place {count} robots of radius {radius_m} m in the start area ({free_m2:.1} m² of it free) with {WALL_GAP_M} m from walls, {ROBOT_GAP_M} m between robots and each within comm_range_m ({} m) of another: only {} placed after {} random tries (seed {}); enlarge the start area or use fewer robots",
-                    world.comm_range_m, failure.placed, failure.attempts, world.seed
+                    "cannot place {count} robots of radius {radius_m} m in the start area ({free_m2:.1} m² of it free) with {WALL_GAP_M} m from walls, {ROBOT_GAP_M} m between robots and each within comm_range_m ({} m) of another: at most {} placed in each of {} passes of {} random tries (seed {}); enlarge the start area or use fewer robots",
+                    world.comm_range_m, failure.placed, failure.rounds, failure.attempts, world.seed
                 ),
             ));
             Vec::new()
