@@ -9,6 +9,12 @@
 //! stood for each of its own visits and, when the vertex has moved more than a fraction of
 //! a side from there, goes back to it (a target of its own, not shared: the map's join
 //! cannot undo a visit, and nobody else needs to know).
+//!
+//! A visit the grid moved away from still holds when the robot's own path passed the
+//! vertex's new place at some other time: the ground truth credits a vertex that a robot's
+//! centre came near at any time, not only on the trip that was meant for it. So the robot
+//! also keeps its path ([`Trace`]), and a vertex is owed only when neither where it stood
+//! for it nor any point of its path is near where the grid has it now.
 
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -20,6 +26,12 @@ use trisearch_lattice::{Grid, IndexMap, VertexIndex};
 /// with the vertex under the robot's body).
 pub const STOOD_FRACTION: f64 = 0.2;
 
+/// Points of the path closer than this to one already kept are not kept (bounds the trace
+/// by the area driven over, whatever the mission's length), metres.
+pub const TRACE_SPACING_M: f64 = 0.1;
+/// Side of the trace's hash cells, metres.
+const TRACE_CELL_M: f64 = 0.5;
+
 /// The robot's own visits and the ones it owes again.
 #[derive(Debug, Clone, Default)]
 pub struct OwnVisits {
@@ -27,6 +39,52 @@ pub struct OwnVisits {
     stood: BTreeMap<VertexIndex, Point2<f64>>,
     /// Vertices whose visit no longer holds on the current grid.
     owed: BTreeSet<VertexIndex>,
+    trace: Trace,
+}
+
+/// Where the robot has been (own odometry frame), a point per [`TRACE_SPACING_M`], hashed
+/// by cell.
+#[derive(Debug, Clone, Default)]
+pub struct Trace {
+    cells: BTreeMap<(i32, i32), Vec<Point2<f64>>>,
+}
+
+impl Trace {
+    fn cell(p: Point2<f64>) -> (i32, i32) {
+        let at = |q: f64| (q / TRACE_CELL_M).floor().clamp(-1e9, 1e9) as i32;
+        (at(p.x), at(p.y))
+    }
+
+    /// Keeps `p` unless a kept point is within the spacing.
+    pub fn pass(&mut self, p: Point2<f64>) {
+        if !(p.x.is_finite() && p.y.is_finite()) || self.near(p, TRACE_SPACING_M).is_some() {
+            return;
+        }
+        self.cells.entry(Self::cell(p)).or_default().push(p);
+    }
+
+    /// A kept point within `radius_m` of `p` (the first found), if any.
+    pub fn near(&self, p: Point2<f64>, radius_m: f64) -> Option<Point2<f64>> {
+        let (cx, cy) = Self::cell(p);
+        let reach = (radius_m / TRACE_CELL_M).ceil().clamp(0.0, 1e3) as i32;
+        (cx - reach..=cx + reach).find_map(|x| {
+            (cy - reach..=cy + reach).find_map(|y| {
+                self.cells
+                    .get(&(x, y))?
+                    .iter()
+                    .find(|q| (*q - p).norm() <= radius_m)
+                    .copied()
+            })
+        })
+    }
+
+    pub fn len(&self) -> usize {
+        self.cells.values().map(Vec::len).sum()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.cells.is_empty()
+    }
 }
 
 impl OwnVisits {
@@ -36,13 +94,32 @@ impl OwnVisits {
         self.owed.remove(&v);
     }
 
+    /// The robot passed `p` (own odometry frame).
+    pub fn pass(&mut self, p: Point2<f64>) {
+        self.trace.pass(p);
+    }
+
     /// Moves every visit whose vertex on `grid` is now farther than the fraction of a side
-    /// from where the robot stood into the owed set.
-    pub fn check(&mut self, grid: &Grid) {
+    /// from where the robot stood into the owed set. With `path_under_m` (the robot's
+    /// radius: the vertex lay under its body, the paper's visit), also no closer than that
+    /// to every point of its path; a visit the path did pass over counts as made there
+    /// from now on, and a debt it passed over is paid.
+    pub fn check(&mut self, grid: &Grid, path_under_m: Option<f64>) {
         let limit_m = STOOD_FRACTION * grid.side_m;
-        for (v, at) in &self.stood {
-            if (grid.point(*v) - at).norm() > limit_m {
-                self.owed.insert(*v);
+        for (v, at) in &mut self.stood {
+            let p = grid.point(*v);
+            if (p - *at).norm() <= limit_m {
+                continue;
+            }
+            let passed = path_under_m.and_then(|m| self.trace.near(p, m.min(limit_m)));
+            match passed {
+                Some(passed) => {
+                    *at = passed;
+                    self.owed.remove(v);
+                }
+                None => {
+                    self.owed.insert(*v);
+                }
             }
         }
     }
@@ -89,6 +166,9 @@ impl OwnVisits {
 mod tests {
     use super::*;
 
+    /// A Pioneer 3DX's radius.
+    const RADIUS_M: Option<f64> = Some(0.25);
+
     #[test]
     fn a_visit_is_owed_again_once_the_grid_moved_away_from_where_the_robot_stood() {
         let side_m = 2.0;
@@ -98,19 +178,64 @@ mod tests {
         let mut visits = OwnVisits::default();
         visits.record(v, before.point(v));
         visits.record(near, before.point(near));
-        visits.check(&before);
+        visits.check(&before, None);
         assert!(!visits.owes(v));
         // One degree about the origin: 30 m out the vertex moves by 0.52 m, 2 m out by
         // 3.5 cm.
         let after = Grid::new(Point2::new(0.0, 0.0), 1f64.to_radians(), side_m);
-        visits.check(&after);
+        visits.check(&after, None);
         assert!(visits.owes(v));
         assert!(!visits.owes(near));
         assert_eq!(visits.owed().collect::<Vec<_>>(), vec![v]);
         // Standing on it again pays the debt.
         visits.record(v, after.point(v));
-        visits.check(&after);
+        visits.check(&after, None);
         assert!(!visits.owes(v));
+    }
+
+    #[test]
+    fn a_visit_holds_where_the_path_passed_the_vertex_s_new_place() {
+        let side_m = 2.0;
+        let before = Grid::new(Point2::new(0.0, 0.0), 0.0, side_m);
+        let after = Grid::new(Point2::new(0.0, 0.0), 1f64.to_radians(), side_m);
+        let v = VertexIndex::new(15, 0);
+        let mut visits = OwnVisits::default();
+        visits.record(v, before.point(v));
+        // The path crossed the place where the turned grid has the vertex, 0.2 m off it.
+        visits.pass(after.point(v) + nalgebra::Vector2::new(0.0, 0.2));
+        visits.check(&after, RADIUS_M);
+        assert!(!visits.owes(v), "passed with the vertex under the body");
+        // Farther than the radius: owed.
+        let mut far = OwnVisits::default();
+        far.record(v, before.point(v));
+        far.pass(after.point(v) + nalgebra::Vector2::new(0.0, 0.3));
+        far.check(&after, RADIUS_M);
+        assert!(far.owes(v));
+        // Passing there later pays it at the next check.
+        far.pass(after.point(v));
+        far.check(&after, RADIUS_M);
+        assert!(!far.owes(v));
+        // Without the path, only standing there pays.
+        let mut stood_only = OwnVisits::default();
+        stood_only.record(v, before.point(v));
+        stood_only.pass(after.point(v));
+        stood_only.check(&after, None);
+        assert!(stood_only.owes(v));
+    }
+
+    #[test]
+    fn the_trace_keeps_a_point_per_spacing_whatever_the_time_spent() {
+        let mut trace = Trace::default();
+        for lap in 0..50 {
+            for k in 0..=100 {
+                let x = f64::from(k) * 0.01 + f64::from(lap) * 1e-4;
+                trace.pass(Point2::new(x, 0.0));
+            }
+        }
+        // One metre driven fifty times: about one point a spacing.
+        assert!((10..=12).contains(&trace.len()), "{} points", trace.len());
+        assert!(trace.near(Point2::new(0.55, 0.05), 0.1).is_some());
+        assert!(trace.near(Point2::new(0.55, 0.3), 0.1).is_none());
     }
 
     #[test]
@@ -119,7 +244,7 @@ mod tests {
         let v = VertexIndex::new(3, -2);
         let mut visits = OwnVisits::default();
         visits.record(v, grid.point(v) + nalgebra::Vector2::new(0.5, 0.0));
-        visits.check(&grid);
+        visits.check(&grid, None);
         let rename = IndexMap {
             rotation_sixths: 0,
             offset: VertexIndex::new(10, 10),

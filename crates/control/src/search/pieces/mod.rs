@@ -428,6 +428,10 @@ const WITH_HOLES: &[(&str, (&str, Make))] = &[
     ("sweep-edges", ("fill-holes", fill_holes::make)),
 ];
 
+/// Pieces of [`TRISEARCH`] that `trisearch-holes` builds otherwise (same name, so that
+/// `--without` drops either).
+const SWAPPED_WITH_HOLES: &[(&str, Make)] = &[("own-visits", own_visits::make_path_pays)];
+
 /// The names `--without` takes for `trisearch-holes`.
 pub fn names_with_holes() -> Vec<&'static str> {
     let mut all = names();
@@ -456,6 +460,10 @@ impl Pieces {
     pub fn trisearch_holes(context: &ControllerContext, without: &[&str]) -> Pieces {
         let mut pieces = Vec::new();
         for (name, make) in TRISEARCH {
+            let make = SWAPPED_WITH_HOLES
+                .iter()
+                .find(|(swapped, _)| swapped == name)
+                .map_or(*make, |(_, swap)| *swap);
             if !without.contains(name) {
                 pieces.push(make(context));
             }

@@ -18,10 +18,29 @@ use crate::search::revisit::OwnVisits as Visits;
 const REVISIT_CHECK_TICKS: u64 = 20;
 
 #[derive(Debug, Default)]
-pub struct OwnVisits(Visits);
+pub struct OwnVisits {
+    visits: Visits,
+    /// With `Some(radius)`, a visit also holds where the robot's path passed within its
+    /// radius of the vertex's new place (`trisearch-holes`, see [`make_path_pays`]).
+    path_pays_m: Option<f64>,
+}
 
+/// `trisearch`'s: a visit holds only where the robot stood for it. Its trips back also
+/// sense the wall bands near far vertices again, which `trisearch` has no other piece for
+/// (without them the hospital's area falls below its floor in tests/search_worlds.rs).
 pub fn make(_: &ControllerContext) -> Box<dyn Piece> {
     Box::new(OwnVisits::default())
+}
+
+/// `trisearch-holes`'s: the path pays too (`revisit`'s module documentation). There
+/// `fill-holes` senses what is left, so a trip back is only for the vertex, and the ones
+/// the path already paid were most of its tail (docs/results.md, "What the tail is made
+/// of").
+pub fn make_path_pays(context: &ControllerContext) -> Box<dyn Piece> {
+    Box::new(OwnVisits {
+        visits: Visits::default(),
+        path_pays_m: Some(context.radius_m),
+    })
 }
 
 impl Piece for OwnVisits {
@@ -31,49 +50,52 @@ impl Piece for OwnVisits {
 
     fn on_adopted(&mut self, adoption: &Adoption) {
         match adoption {
-            Adoption::Renamed(rename) => self.0.renamed(rename),
-            Adoption::NewLattice => self.0.clear(),
+            Adoption::Renamed(rename) => self.visits.renamed(rename),
+            Adoption::NewLattice => self.visits.clear(),
         }
     }
 
     fn on_search_tick(&mut self, core: &Core, tick: u64) {
+        if self.path_pays_m.is_some() {
+            self.visits.pass(core.here);
+        }
         if tick.is_multiple_of(REVISIT_CHECK_TICKS) {
-            self.0.check(&core.grid);
+            self.visits.check(&core.grid, self.path_pays_m);
         }
     }
 
     fn owes_visit(&self, v: VertexIndex) -> bool {
-        self.0.owes(v)
+        self.visits.owes(v)
     }
 
     fn takes_over(&self, core: &Core, plan: &Plan) -> bool {
-        self.0.owes(plan.target) && core.map.state(plan.target) == Some(VertexState::Visited)
+        self.visits.owes(plan.target) && core.map.state(plan.target) == Some(VertexState::Visited)
     }
 
     fn on_choice(&mut self, stranded: bool) {
         if stranded {
-            self.0.forgive_all();
+            self.visits.forgive_all();
         }
     }
 
     fn errand_wanted(&self, _: &Core, _: Errand, target: VertexIndex) -> bool {
-        self.0.owes(target)
+        self.visits.owes(target)
     }
 
     /// It was stood on once; nothing to give up for the team.
     fn errand_failed(&mut self, _: &Core, _: Errand, target: VertexIndex) -> Option<bool> {
-        self.0.forgive(target);
+        self.visits.forgive(target);
         None
     }
 
     fn on_arrived(&mut self, at: VertexIndex, here: Point2<f64>) {
-        self.0.record(at, here);
+        self.visits.record(at, here);
     }
 
     /// An owed vertex passed on the way is paid.
     fn on_the_way(&mut self, _: &Core, way: &Way) -> Option<WayAction> {
-        if way.at != way.target && way.on_it && self.0.owes(way.at) {
-            self.0.record(way.at, way.here);
+        if way.at != way.target && way.on_it && self.visits.owes(way.at) {
+            self.visits.record(way.at, way.here);
         }
         None
     }
