@@ -37,7 +37,7 @@ pub struct PlacementFailure {
 /// Passes random placement makes, each from an empty area with the stream's next draws.
 /// Why: random sequential placement jams well below the densest packing, and whether it
 /// jams depends on its first few draws, so a fresh pass often succeeds where one failed.
-/// The first pass is the whole of the old placement, so a team it placed keeps its poses.
+/// A team that the first pass places gets the same poses as with a single pass.
 pub const PLACEMENT_ROUNDS: usize = 8;
 
 /// Random draws allowed for a team of `count`.

@@ -212,7 +212,7 @@ fn every_problem_is_reported_not_only_the_first() {
 }
 
 /// lab-rooms' start area holds 15 robots only near the densest packing, where one pass of
-/// random placement can jam (seed 8 did); every seed of a 15-robot sweep must be placed.
+/// random placement can jam; every seed of a 15-robot sweep must be placed.
 #[test]
 fn a_crowded_start_area_is_placed_at_every_seed() {
     let text = world_text("lab-rooms").replace("\"count\": 3", "\"count\": 15");

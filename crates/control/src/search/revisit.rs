@@ -28,7 +28,7 @@ pub const STOOD_FRACTION: f64 = 0.2;
 
 /// Points of the path closer than this to one already kept are not kept (bounds the trace
 /// by the area driven over, whatever the mission's length), metres.
-pub const TRACE_SPACING_M: f64 = 0.1;
+const TRACE_SPACING_M: f64 = 0.1;
 /// Side of the trace's hash cells, metres.
 const TRACE_CELL_M: f64 = 0.5;
 
@@ -78,12 +78,9 @@ impl Trace {
         })
     }
 
-    pub fn len(&self) -> usize {
+    #[cfg(test)]
+    fn len(&self) -> usize {
         self.cells.values().map(Vec::len).sum()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.cells.is_empty()
     }
 }
 

@@ -26,8 +26,7 @@ pub struct OwnVisits {
 }
 
 /// `trisearch`'s: a visit holds only where the robot stood for it. Its trips back also
-/// sense the wall bands near far vertices again, which `trisearch` has no other piece for
-/// (without them the hospital's area falls below its floor in tests/search_worlds.rs).
+/// sense the wall bands near far vertices again, which `trisearch` has no other piece for.
 pub fn make(_: &ControllerContext) -> Box<dyn Piece> {
     Box::new(OwnVisits::default())
 }
