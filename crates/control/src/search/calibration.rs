@@ -21,6 +21,7 @@
 use nalgebra::{Point2, Vector2};
 use trisearch_lattice::normalize_angle;
 
+use crate::search::ratio_histogram::RatioHistogram;
 use crate::{NeighbourReading, OdometryPose, SonarReading};
 
 /// Echoes farther than this are not used (the two beams of a pair spread apart and are
@@ -62,9 +63,13 @@ const ROBOT_ECHO_M: f64 = 0.6;
 /// A wall seen by one transducer pair: distance from the robot's centre and the direction
 /// of its normal (robot to wall) in the body frame.
 #[derive(Debug, Clone, Copy)]
-struct WallSighting {
-    distance_m: f64,
-    normal_body_rad: f64,
+pub(crate) struct WallSighting {
+    pub distance_m: f64,
+    pub normal_body_rad: f64,
+    /// The distance between the two echoes the wall was fitted through.
+    pub span_m: f64,
+    /// The normal's component along the robot's axis (the cosine of its bearing).
+    facing_cos: f64,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -85,8 +90,7 @@ pub struct ScaleCalibration {
     scale: f64,
     /// Squared run length (odometry metres²) by ratio bin: a run's ratio is off by its end
     /// noise over its length, so its weight is the inverse of that variance.
-    ratio_weights_m2: Vec<f64>,
-    weight_sum_m2: f64,
+    ratios: RatioHistogram,
     odometry_sum_m: f64,
     last_raw: Option<OdometryPose>,
     corrected: OdometryPose,
@@ -102,8 +106,7 @@ impl ScaleCalibration {
             radius_m,
             sonar_max_m,
             scale: 1.0,
-            ratio_weights_m2: vec![0.0; (2.0 * MAX_CORRECTION / RATIO_BIN).round() as usize + 1],
-            weight_sum_m2: 0.0,
+            ratios: RatioHistogram::new(MAX_CORRECTION, RATIO_BIN),
             odometry_sum_m: 0.0,
             last_raw: None,
             corrected: OdometryPose::default(),
@@ -150,15 +153,7 @@ impl ScaleCalibration {
         }
         // Each reading is in two pairs and each neighbour is tested against every echo:
         // their points are computed once a tick.
-        let robots: Vec<Point2<f64>> = neighbours
-            .iter()
-            .map(|n| {
-                Point2::new(
-                    n.range_m * n.bearing_rad.cos(),
-                    n.range_m * n.bearing_rad.sin(),
-                )
-            })
-            .collect();
+        let robots = neighbour_points(neighbours);
         let echoes: Vec<Option<Point2<f64>>> =
             sonar.iter().map(|s| self.wall_echo(s, &robots)).collect();
         for pair in 0..self.pairs.len() {
@@ -219,56 +214,65 @@ impl ScaleCalibration {
         let true_m = (run.start_distance_m - run.last_distance_m) * run.odometry_along_m.signum();
         let odometry_m = run.odometry_along_m.abs();
         let ratio = true_m / odometry_m;
-        if (ratio - 1.0).abs() > MAX_CORRECTION {
-            return;
-        }
-        let bin = ((ratio - (1.0 - MAX_CORRECTION)) / RATIO_BIN).round() as usize;
-        if let Some(w) = self.ratio_weights_m2.get_mut(bin) {
-            *w += odometry_m * odometry_m;
-            self.weight_sum_m2 += odometry_m * odometry_m;
+        if self.ratios.add(ratio, odometry_m * odometry_m) {
             self.odometry_sum_m += odometry_m;
             // The estimate changes only here (it takes effect from the next tick's
             // increment on).
             let weight = self.odometry_sum_m / (self.odometry_sum_m + SHRINK_M);
-            self.scale = 1.0 + weight * (self.median_ratio() - 1.0);
+            self.scale = 1.0 + weight * (self.ratios.median() - 1.0);
         }
     }
 
-    /// The weighted median of the runs' ratios.
-    fn median_ratio(&self) -> f64 {
-        let half_m2 = self.weight_sum_m2 / 2.0;
-        let mut below_m2 = 0.0;
-        for (bin, w) in self.ratio_weights_m2.iter().enumerate() {
-            below_m2 += w;
-            if below_m2 >= half_m2 {
-                return 1.0 - MAX_CORRECTION + bin as f64 * RATIO_BIN;
-            }
-        }
-        1.0
-    }
-
-    /// Where reading `s` echoed, in the body frame, if it echoed off something other than
-    /// the robots at `robots` (body frame) within the range calibration trusts.
     fn wall_echo(&self, s: &SonarReading, robots: &[Point2<f64>]) -> Option<Point2<f64>> {
-        let echo = s.range_m.is_finite()
-            && s.bearing_rad.is_finite()
-            && s.range_m < self.sonar_max_m - 1e-6
-            && s.range_m <= MAX_RANGE_M;
-        if !echo {
-            return None;
-        }
-        let reach = self.radius_m + s.range_m;
-        let p = Point2::new(reach * s.bearing_rad.cos(), reach * s.bearing_rad.sin());
-        let off_robot = robots
-            .iter()
-            .all(|q| (p - q).norm() >= self.radius_m + ROBOT_ECHO_M);
-        off_robot.then_some(p)
+        wall_echo(s, robots, self.radius_m, self.sonar_max_m)
     }
+}
+
+/// Where the neighbours are, in the body frame.
+pub(crate) fn neighbour_points(neighbours: &[NeighbourReading]) -> Vec<Point2<f64>> {
+    neighbours
+        .iter()
+        .map(|n| {
+            Point2::new(
+                n.range_m * n.bearing_rad.cos(),
+                n.range_m * n.bearing_rad.sin(),
+            )
+        })
+        .collect()
+}
+
+/// Where reading `s` echoed, in the body frame, if it echoed off something other than the
+/// robots at `robots` (body frame) within the range calibration trusts.
+pub(crate) fn wall_echo(
+    s: &SonarReading,
+    robots: &[Point2<f64>],
+    radius_m: f64,
+    sonar_max_m: f64,
+) -> Option<Point2<f64>> {
+    let echo = s.range_m.is_finite()
+        && s.bearing_rad.is_finite()
+        && s.range_m < sonar_max_m - 1e-6
+        && s.range_m <= MAX_RANGE_M;
+    if !echo {
+        return None;
+    }
+    let reach = radius_m + s.range_m;
+    let p = Point2::new(reach * s.bearing_rad.cos(), reach * s.bearing_rad.sin());
+    let off_robot = robots
+        .iter()
+        .all(|q| (p - q).norm() >= radius_m + ROBOT_ECHO_M);
+    off_robot.then_some(p)
 }
 
 /// The wall through the echoes `pa` and `pb` of two neighbouring transducers (body frame),
 /// if they span enough of it and it faces the robot's axis.
 fn sight(pa: Point2<f64>, pb: Point2<f64>) -> Option<WallSighting> {
+    wall_through(pa, pb).filter(|seen| seen.facing_cos.abs() >= MIN_FACING_COS)
+}
+
+/// The wall line through the echoes `pa` and `pb` (body frame), if they span enough of it
+/// to fit one.
+pub(crate) fn wall_through(pa: Point2<f64>, pb: Point2<f64>) -> Option<WallSighting> {
     let span = pb - pa;
     if span.norm() < MIN_SPAN_M {
         return None;
@@ -277,18 +281,17 @@ fn sight(pa: Point2<f64>, pb: Point2<f64>) -> Option<WallSighting> {
     if normal.dot(&pa.coords) < 0.0 {
         normal = -normal;
     }
-    if normal.x.abs() < MIN_FACING_COS {
-        return None;
-    }
     Some(WallSighting {
         distance_m: normal.dot(&pa.coords),
         normal_body_rad: normal.y.atan2(normal.x),
+        span_m: span.norm(),
+        facing_cos: normal.x,
     })
 }
 
 /// Pairs of transducers with neighbouring directions (the Pioneer's duplicated side
 /// transducers are one direction, not a pair).
-fn neighbouring_pairs(sonar: &[SonarReading]) -> Vec<(usize, usize)> {
+pub(crate) fn neighbouring_pairs(sonar: &[SonarReading]) -> Vec<(usize, usize)> {
     let mut pairs = Vec::new();
     for (i, a) in sonar.iter().enumerate() {
         for (j, b) in sonar.iter().enumerate().skip(i + 1) {

@@ -14,6 +14,7 @@ pub mod calibration;
 pub mod consensus;
 pub mod core;
 pub mod coverage;
+pub mod heading_calibration;
 pub mod localisation;
 pub mod mapping;
 pub mod mission;
@@ -23,9 +24,12 @@ pub mod navigation;
 pub mod params;
 pub mod pieces;
 pub mod planner;
+pub mod ratio_histogram;
 pub mod revisit;
 pub mod rounds;
 pub mod sharing;
+#[cfg(test)]
+pub mod synthetic_room;
 pub mod verdicts;
 pub mod wire;
 

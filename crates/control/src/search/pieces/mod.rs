@@ -16,6 +16,7 @@ mod alignment;
 mod calibration;
 mod fade_walls;
 mod fill_holes;
+mod heading_calibration;
 mod intents;
 mod keep_right;
 mod lattices;
@@ -420,10 +421,14 @@ pub fn names() -> Vec<&'static str> {
 /// `trisearch-holes`: [`TRISEARCH`] with `fill-holes` (issue 15), which is tried after the
 /// fallbacks that visit vertices. Kept out of `trisearch` until it ends its searches as
 /// reliably (docs/algorithm.md, "Filling the holes").
-/// `scan-match` (localisation from the sonar) goes with it for now, after `calibration`,
-/// whose corrected odometry it corrects further.
+/// `heading-calibration` and `scan-match` (localisation from the sonar) go with it for now,
+/// in that order after `calibration`, each correcting the odometry the one before made.
 /// Each entry: the piece of [`TRISEARCH`] it follows, and the piece.
 const WITH_HOLES: &[(&str, (&str, Make))] = &[
+    (
+        "calibration",
+        ("heading-calibration", heading_calibration::make),
+    ),
     ("calibration", ("scan-match", scan_match::make)),
     ("sweep-edges", ("fill-holes", fill_holes::make)),
 ];
