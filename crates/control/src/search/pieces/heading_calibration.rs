@@ -45,12 +45,10 @@ mod tests {
     use crate::search::synthetic_room::{MAX_RANGE_M, RADIUS_M, noisy_ring, room};
 
     /// Stage's position model at its bounds (docs/world-format.md, `stage`): every metre
-    /// measured 3 % long, every turn 5 %.
-    const DISTANCE_ERROR: f64 = 0.03;
-    const HEADING_ERROR: f64 = 0.05;
+    /// measured 3 % wrong, every turn 5 %, both too long or both too short.
+    const STAGE_ERRORS: [(f64, f64); 2] = [(0.03, 0.05), (-0.03, -0.05)];
     /// The bound: the robot's radius, within which the ground truth counts a vertex as
-    /// stood on (measured: 0.10–0.11 m at worst over seeds 1–3; over 3 m without
-    /// `heading-calibration`, and with the raw odometry).
+    /// stood on.
     const BOUND_M: f64 = RADIUS_M;
 
     /// The true motion, one tick at a time, of laps round a 4 × 2 m rectangle inside the
@@ -73,6 +71,7 @@ mod tests {
     /// and the ring; and the worst distance of the raw odometry.
     fn worst_errors(
         seed: u64,
+        (distance_error, heading_error): (f64, f64),
         mut believe: impl FnMut(u64, &OdometryPose, &[SonarReading]) -> OdometryPose,
     ) -> (f64, f64) {
         let walls = room();
@@ -91,10 +90,10 @@ mod tests {
             truth.x_m += forward_m * truth.heading_rad.cos();
             truth.y_m += forward_m * truth.heading_rad.sin();
             truth.heading_rad = normalize_angle(truth.heading_rad + turn_rad);
-            let measured_m = forward_m * (1.0 + DISTANCE_ERROR);
+            let measured_m = forward_m * (1.0 + distance_error);
             raw.x_m += measured_m * raw.heading_rad.cos();
             raw.y_m += measured_m * raw.heading_rad.sin();
-            raw.heading_rad = normalize_angle(raw.heading_rad + turn_rad * (1.0 + HEADING_ERROR));
+            raw.heading_rad = normalize_angle(raw.heading_rad + turn_rad * (1.0 + heading_error));
             let ring = noisy_ring(&truth, &walls, 0.01, &mut rng);
             let believed = believe(tick as u64, &raw, &ring);
             worst_belief = worst_belief.max(error(&believed, &truth));
@@ -122,19 +121,16 @@ mod tests {
 
     #[test]
     fn a_robot_with_stage_odometry_keeps_its_belief_within_its_radius() {
-        for seed in 1..=3 {
-            let (with, raw) = worst_errors(seed, localised(true));
-            let (without, _) = worst_errors(seed, localised(false));
-            eprintln!("seed {seed}: with {with:.3} m, without {without:.3} m, raw {raw:.3} m");
-            assert!(with <= BOUND_M, "seed {seed}: {with} m with the piece");
-            assert!(
-                without > BOUND_M,
-                "seed {seed}: {without} m without the piece"
-            );
-            assert!(
-                raw > BOUND_M,
-                "seed {seed}: the raw odometry is {raw} m off"
-            );
+        for errors in STAGE_ERRORS {
+            for seed in 1..=3 {
+                let (with, raw) = worst_errors(seed, errors, localised(true));
+                let (without, _) = worst_errors(seed, errors, localised(false));
+                let case = format!("seed {seed}, errors {errors:?}");
+                eprintln!("{case}: with {with:.3} m, without {without:.3} m, raw {raw:.3} m");
+                assert!(with <= BOUND_M, "{case}: {with} m with the piece");
+                assert!(without > BOUND_M, "{case}: {without} m without the piece");
+                assert!(raw > BOUND_M, "{case}: the raw odometry is {raw} m off");
+            }
         }
     }
 }
