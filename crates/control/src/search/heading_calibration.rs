@@ -229,7 +229,7 @@ pub struct HeadingCalibration {
     /// How much the incoming heading has turned, either way, since the first tick.
     turned_in_rad: f64,
     corrected: OdometryPose,
-    pairs: Vec<(usize, usize)>,
+    pairs: Vec<SonarPair>,
     tracks: Vec<Track>,
 }
 
@@ -337,27 +337,21 @@ impl HeadingCalibration {
         };
         self.pairs
             .iter()
-            .filter_map(|&(a, b)| match (echoes.get(a), echoes.get(b)) {
-                (Some(Some(pa)), Some(Some(pb))) => wall_through(*pa, *pb).map(|s| (a, b, s)),
+            .filter_map(|pair| match (echoes.get(pair.a), echoes.get(pair.b)) {
+                (Some(Some(pa)), Some(Some(pb))) => wall_through(*pa, *pb).map(|s| (pair, s)),
                 _ => None,
             })
-            .filter(|(a, b, seen)| {
+            .filter(|(pair, seen)| {
                 // A third echo on the line: two echoes on either side of a corner fit a
-                // line that is no wall, and no third echo lies on it. It must come from
-                // another direction: the Pioneer's duplicated side transducers echo off
-                // the same spot as their twins.
-                let other = |k: usize| {
-                    [*a, *b]
-                        .iter()
-                        .all(|&i| !same_direction(&sonar[i], &sonar[k]))
-                };
+                // line that is no wall, and no third echo lies on it.
                 seen.span_m >= MIN_SPAN_M
-                    && echoes
-                        .iter()
-                        .enumerate()
-                        .any(|(k, e)| other(k) && e.as_ref().is_some_and(|p| on_line(seen, p)))
+                    && pair.others.iter().any(|&k| {
+                        echoes
+                            .get(k)
+                            .is_some_and(|e| e.as_ref().is_some_and(|p| on_line(seen, p)))
+                    })
             })
-            .map(|(_, _, seen)| seen)
+            .map(|(_, seen)| seen)
             .collect()
     }
 
@@ -455,17 +449,30 @@ fn same_direction(a: &SonarReading, b: &SonarReading) -> bool {
     normalize_angle(a.bearing_rad - b.bearing_rad).abs() < SAME_DIRECTION_RAD
 }
 
+/// A pair of neighbouring transducers, and the transducers whose echoes may back its
+/// sightings: those looking another way than either of the two (the Pioneer's duplicated
+/// side transducers echo off the same spot as their twins).
+#[derive(Debug, Clone)]
+struct SonarPair {
+    a: usize,
+    b: usize,
+    others: Vec<usize>,
+}
+
 /// The pairs of neighbouring transducers, one for each pair of directions: a duplicated
 /// side transducer would make one view of a wall count as two.
-fn distinct_pairs(sonar: &[SonarReading]) -> Vec<(usize, usize)> {
-    let mut pairs: Vec<(usize, usize)> = Vec::new();
+fn distinct_pairs(sonar: &[SonarReading]) -> Vec<SonarPair> {
+    let same = |i: usize, j: usize| same_direction(&sonar[i], &sonar[j]);
+    let mut pairs: Vec<SonarPair> = Vec::new();
     for (a, b) in neighbouring_pairs(sonar) {
-        let seen = pairs.iter().any(|&(c, d)| {
-            (same_direction(&sonar[a], &sonar[c]) && same_direction(&sonar[b], &sonar[d]))
-                || (same_direction(&sonar[a], &sonar[d]) && same_direction(&sonar[b], &sonar[c]))
-        });
+        let seen = pairs
+            .iter()
+            .any(|p| (same(a, p.a) && same(b, p.b)) || (same(a, p.b) && same(b, p.a)));
         if !seen {
-            pairs.push((a, b));
+            let others = (0..sonar.len())
+                .filter(|&k| !same(a, k) && !same(b, k))
+                .collect();
+            pairs.push(SonarPair { a, b, others });
         }
     }
     pairs
