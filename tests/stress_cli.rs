@@ -3,7 +3,8 @@
 //! is reported as incomplete-by-design with its cause, not as a failed check; a controller
 //! that drops every packet it receives fails the map-convergence check, and the replay
 //! command it prints repeats the failing run exactly; the stage-1 consensus of a team is
-//! checked from its telemetry and holds, on late links too.
+//! checked from its telemetry and holds, on late links too; over a link losing nearly
+//! everything a team is still no slower than its robots alone.
 
 use std::process::Output;
 
@@ -22,6 +23,19 @@ fn stress(extra: &[&str]) -> Output {
     let mut args = vec!["stress", ROOM, "--event-at", "30", "--quiet"];
     args.extend_from_slice(extra);
     run_trisearch(args)
+}
+
+/// Fails, naming the seeds, when a campaign's output reports any of `checks` failed;
+/// returns its stdout.
+fn assert_none_failed(output: &Output, seeds: &str, checks: &[&str]) -> String {
+    let (stdout, stderr) = text(output);
+    for check in checks {
+        assert!(
+            !stdout.contains(check),
+            "{seeds}, `{check}` in:\n{stdout}\n{stderr}"
+        );
+    }
+    stdout
 }
 
 /// The line `run SCENARIO seed S: …` of an output (outcome, time, trajectory digest).
@@ -156,17 +170,15 @@ fn late_links_keep_the_consensus_and_talking_still_pays() {
         "--seeds",
         "1..3",
     ]);
-    let (stdout, stderr) = text(&output);
-    for check in [
-        "FAILED stage-1",
-        "FAILED talking never hurts",
-        "FAILED no panic",
-    ] {
-        assert!(
-            !stdout.contains(check),
-            "seeds 1-3, `{check}` in:\n{stdout}\n{stderr}"
-        );
-    }
+    let stdout = assert_none_failed(
+        &output,
+        "seeds 1-3",
+        &[
+            "FAILED stage-1",
+            "FAILED talking never hurts",
+            "FAILED no panic",
+        ],
+    );
     let late = stdout
         .lines()
         .find(|l| l.starts_with("| `latency-5s` |"))
@@ -179,6 +191,35 @@ fn late_links_keep_the_consensus_and_talking_still_pays() {
     assert!(
         stage1_median_s < 120.0,
         "seeds 1-3: stage 1 ran to its cap with 5 s latency: {late}"
+    );
+}
+
+/// Over a radio that loses nearly everything the team must still be no slower than each
+/// robot alone. Five robots on paper-528 at 97 % loss took 1007 s (median of seeds 1–5)
+/// against 950 s with the radio cut before their maps were streamed over lossy links
+/// (`stream-on-lossy-links`): each change went out once, and the few entries that arrived
+/// gave each robot the others' detections without their visits.
+#[test]
+fn over_a_link_losing_nearly_everything_talking_still_does_not_hurt() {
+    let output = run_trisearch([
+        "stress",
+        "worlds/paper-528.json",
+        "--robots",
+        "5",
+        "--only",
+        "loss-90,loss-97,radio-cut",
+        "--seeds",
+        "1..5",
+        "--quiet",
+    ]);
+    assert_none_failed(
+        &output,
+        "seeds 1-5",
+        &[
+            "FAILED talking never hurts",
+            "FAILED no panic",
+            "FAILED ends by itself",
+        ],
     );
 }
 

@@ -566,8 +566,8 @@ fn ablate_runs_trisearch_whole_and_without_each_piece() {
         .collect();
     assert_eq!(
         names.len(),
-        25,
-        "trisearch whole and without each of its 24 pieces: {names:?}"
+        26,
+        "trisearch whole and without each of its 25 pieces: {names:?}"
     );
     assert_eq!(names[0], "trisearch");
     assert!(names.contains(&"trisearch without intents"), "{names:?}");
@@ -619,7 +619,7 @@ fn a_sweep_with_dropped_pieces_writes_the_ablation_table() {
     succeeded(&sweep(&flags, &ablated, &["--ablate"]), "ablate");
     let table = read(&ablated.join("ablation.md"));
     let rows: Vec<&str> = table.lines().filter(|l| l.starts_with("| `")).collect();
-    assert_eq!(rows.len(), 24, "a row per dropped piece:\n{table}");
+    assert_eq!(rows.len(), 25, "a row per dropped piece:\n{table}");
     assert!(
         table.contains("| (none: `trisearch`) |") && table.contains("| `intents` | "),
         "{table}"

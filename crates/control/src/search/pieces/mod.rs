@@ -20,6 +20,7 @@ mod heading_calibration;
 mod intents;
 mod keep_right;
 mod lattices;
+mod lossy_links;
 mod make_way;
 mod on_the_way;
 mod own_visits;
@@ -394,6 +395,7 @@ pub const TRISEARCH: &[(&str, Make)] = &[
     ("alignment", alignment::make),
     ("new-lattice-when-far", lattices::make),
     ("steady-link-lattice", steady_link::make),
+    ("stream-on-lossy-links", lossy_links::make),
     ("intents", intents::make),
     ("team-verdicts", team_verdicts::make),
     ("aimed-looks", aimed_looks::make_aimed_looks),
