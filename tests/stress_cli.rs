@@ -212,7 +212,7 @@ fn over_a_link_losing_nearly_everything_talking_still_does_not_hurt() {
         "1..5",
         "--quiet",
     ]);
-    assert_none_failed(
+    let stdout = assert_none_failed(
         &output,
         "seeds 1-5",
         &[
@@ -221,6 +221,13 @@ fn over_a_link_losing_nearly_everything_talking_still_does_not_hurt() {
             "FAILED ends by itself",
         ],
     );
+    // The checks ran, over every run asked for.
+    assert!(stdout.contains("\nchecks: "), "{stdout}");
+    for scenario in ["loss-90", "loss-97", "radio-cut"] {
+        for seed in 1..=5 {
+            run_line(&stdout, scenario, seed);
+        }
+    }
 }
 
 #[test]

@@ -9,7 +9,7 @@ use crate::observation::{Observation, RobotId};
 use crate::search::consensus::grid_near;
 use crate::search::core::{Core, Mode};
 use crate::search::naming::{self, Adoption};
-use crate::search::pieces::LatticeGap;
+use crate::search::pieces::{BeaconHeard, LatticeGap};
 use crate::search::planner::Plan;
 use crate::search::wire::{Beacon, FLAG_SETTLED, Message, NO_ALIGN_HOPS};
 use crate::search::{STAGE1_BEACON_TICKS, Search};
@@ -45,7 +45,12 @@ impl Search {
                     core.params.frame_filter_min_weight,
                     tick,
                 );
-                self.pieces.on_beacon(from, tick);
+                let heard = BeaconHeard {
+                    from,
+                    settled: beacon.flags & FLAG_SETTLED != 0,
+                    sent_tick: beacon.tick,
+                };
+                self.pieces.on_beacon(&heard, tick);
                 if stage2 && beacon.anchor < self.core.anchor {
                     self.maybe_adopt(from, tick);
                 }

@@ -119,6 +119,16 @@ pub enum ReplanVerdict {
     Nothing,
 }
 
+/// What a piece hears of a neighbour's beacon.
+#[derive(Debug, Clone, Copy)]
+pub struct BeaconHeard {
+    pub from: RobotId,
+    /// The sender is in stage 2 (it beacons every `beacon_ticks`, else more often).
+    pub settled: bool,
+    /// The tick it was sent in, by the sender's clock (the run's).
+    pub sent_tick: u64,
+}
+
 /// The gaps between the own lattice and a neighbour's when adopting its naming.
 #[derive(Debug, Clone, Copy)]
 pub struct LatticeGap {
@@ -208,8 +218,8 @@ pub trait Piece: std::fmt::Debug + Send {
     fn align_hops(&self, _core: &Core, _tick: u64) -> Option<u8> {
         None
     }
-    /// A beacon from neighbour `from` (any stage) arrived in tick `tick`.
-    fn on_beacon(&mut self, _from: RobotId, _tick: u64) {}
+    /// A beacon arrived in tick `tick` (any stage).
+    fn on_beacon(&mut self, _heard: &BeaconHeard, _tick: u64) {}
     /// Whether the robot declines the naming of neighbour `from` when taking it means a
     /// new lattice and the own map started afresh.
     fn declines_new_lattice(&self, _core: &Core, _from: RobotId, _tick: u64) -> bool {
@@ -547,9 +557,9 @@ impl Pieces {
         self.first(|p| p.align_hops(core, tick))
     }
 
-    pub fn on_beacon(&mut self, from: RobotId, tick: u64) {
+    pub fn on_beacon(&mut self, heard: &BeaconHeard, tick: u64) {
         for p in &mut self.0 {
-            p.on_beacon(from, tick);
+            p.on_beacon(heard, tick);
         }
     }
 

@@ -13,7 +13,7 @@ use std::collections::{BTreeMap, VecDeque};
 use crate::controller::ControllerContext;
 use crate::observation::RobotId;
 use crate::search::core::Core;
-use crate::search::pieces::Piece;
+use crate::search::pieces::{BeaconHeard, Piece};
 
 /// Beacons that must have arrived from the neighbour within [`STEADY_WINDOW_TICKS`]: as
 /// many as a naming needs frame samples.
@@ -48,8 +48,8 @@ impl Piece for SteadyLinkLattice {
         "steady-link-lattice"
     }
 
-    fn on_beacon(&mut self, from: RobotId, tick: u64) {
-        let ticks = self.heard.entry(from).or_default();
+    fn on_beacon(&mut self, heard: &BeaconHeard, tick: u64) {
+        let ticks = self.heard.entry(heard.from).or_default();
         if ticks.len() >= STEADY_BEACONS {
             ticks.pop_front();
         }
@@ -67,18 +67,26 @@ mod tests {
     use crate::controller::MissionKind;
     use crate::search::pieces::testkit::core;
 
+    fn heard_from(from: RobotId, tick: u64) -> BeaconHeard {
+        BeaconHeard {
+            from,
+            settled: true,
+            sent_tick: tick,
+        }
+    }
+
     #[test]
     fn a_new_lattice_only_from_a_neighbour_heard_steadily() {
         let core = core(MissionKind::Explore);
         let mut piece = SteadyLinkLattice::default();
         // One beacon every 100 s (a link losing 99 %): 8 of them span 700 s.
         for k in 0..8 {
-            piece.on_beacon(2, k * 1000);
+            piece.on_beacon(&heard_from(2, k * 1000), k * 1000);
         }
         assert!(piece.declines_new_lattice(&core, 2, 7000));
         // Then 8 within 8 s: steady.
         for k in 0..8 {
-            piece.on_beacon(2, 8000 + k * 10);
+            piece.on_beacon(&heard_from(2, 8000 + k * 10), 8000 + k * 10);
         }
         assert!(!piece.declines_new_lattice(&core, 2, 8070));
         assert!(
