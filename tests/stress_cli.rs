@@ -195,10 +195,9 @@ fn late_links_keep_the_consensus_and_talking_still_pays() {
 }
 
 /// Over a radio that loses nearly everything the team must still be no slower than each
-/// robot alone. Five robots on paper-528 at 97 % loss took 1007 s (median of seeds 1–5)
-/// against 950 s with the radio cut before their maps were streamed over lossy links
-/// (`stream-on-lossy-links`): each change went out once, and the few entries that arrived
-/// gave each robot the others' detections without their visits.
+/// robot alone. Map changes go out once, so over such a link the few entries that arrive
+/// give each robot the others' detections without their visits, unless the maps are
+/// streamed (`stream-on-lossy-links`; the measurements are in docs/reliability.md).
 #[test]
 fn over_a_link_losing_nearly_everything_talking_still_does_not_hurt() {
     let output = run_trisearch([

@@ -6,8 +6,8 @@
 //! 97 % loss that needs the digest and then every chunk to get through, each with a 3 %
 //! chance, so the team's maps hardly meet. The robots then search as if alone, but on
 //! the few entries that did arrive: the other robots' detections without their visits,
-//! holes left in their own sweep. Five robots on paper-528 took longer than with the
-//! radio cut (docs/reliability.md, "Maps streamed over lossy links").
+//! holes left in their own sweep, which can make the team slower than robots without a
+//! radio (measured in docs/reliability.md, "Maps streamed over lossy links").
 //!
 //! How lossy a link is comes from what a real robot has: its range-and-bearing sensor
 //! shows a neighbour within the communication range, and a neighbour beacons every
@@ -121,22 +121,15 @@ impl LossyLinks {
 
     /// The next `chunk` entries after the cursor, wrapping round to the map's start.
     fn next_slice(&mut self, core: &Core, chunk: usize) -> Vec<(VertexIndex, VertexRecord)> {
-        let after = self.cursor;
-        let mut slice: Vec<_> = core
+        let after = |v: &VertexIndex| self.cursor.is_none_or(|c| *v > c);
+        let slice: Vec<_> = core
             .map
             .iter()
-            .filter(|(v, _)| after.is_none_or(|c| *v > c))
+            .filter(|(v, _)| after(v))
+            .chain(core.map.iter().filter(|(v, _)| !after(v)))
             .take(chunk)
             .map(|(v, r)| (v, *r))
             .collect();
-        if slice.len() < chunk {
-            let wrapped = core.map.iter().take(chunk - slice.len());
-            slice.extend(
-                wrapped
-                    .filter(|(v, _)| after.is_some_and(|c| *v <= c))
-                    .map(|(v, r)| (v, *r)),
-            );
-        }
         self.cursor = slice.last().map(|(v, _)| *v);
         slice
     }
@@ -150,15 +143,12 @@ impl Piece for LossyLinks {
     fn on_sensed(&mut self, core: &Core, obs: &Observation) {
         self.roll_to(obs.tick);
         self.beacon_ticks = core.params.beacon_ticks.max(1);
-        let mut in_view = match self.sightings.len() {
-            SIGHTINGS_TICKS.. => self.sightings.pop_front().map(|(_, ids)| ids),
-            _ => None,
+        if self.sightings.len() >= SIGHTINGS_TICKS {
+            self.sightings.pop_front();
         }
-        .unwrap_or_default();
-        in_view.clear();
-        for n in &obs.neighbours {
-            self.links.entry(n.id).or_default().in_view_ticks[1] += 1;
-            in_view.push(n.id);
+        let in_view: Vec<RobotId> = obs.neighbours.iter().map(|n| n.id).collect();
+        for id in &in_view {
+            self.links.entry(*id).or_default().in_view_ticks[1] += 1;
         }
         self.sightings.push_back((obs.tick, in_view));
     }
