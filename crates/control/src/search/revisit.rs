@@ -10,6 +10,11 @@
 //! a side from there, goes back to it (a target of its own, not shared: the map's join
 //! cannot undo a visit, and nobody else needs to know).
 //!
+//! A vertex is owed at most once: a visit made again for a debt holds from then on,
+//! however the grid moves on. The alignment keeps turning a grid by tenths of a degree
+//! while robots with different odometry errors meet, so without the bound a robot far
+//! from the grid's origin would go back again and again, long after its map was done.
+//!
 //! A visit the grid moved away from still holds when the robot's own path passed the
 //! vertex's new place at some other time: the ground truth credits a vertex that a robot's
 //! centre came near at any time, not only on the trip that was meant for it. So the robot
@@ -39,6 +44,8 @@ pub struct OwnVisits {
     stood: BTreeMap<VertexIndex, Point2<f64>>,
     /// Vertices whose visit no longer holds on the current grid.
     owed: BTreeSet<VertexIndex>,
+    /// Vertices whose debt was paid by standing on them again: never owed twice.
+    repaid: BTreeSet<VertexIndex>,
     trace: Trace,
 }
 
@@ -88,7 +95,9 @@ impl OwnVisits {
     /// The robot stood at `at` for vertex `v`: any debt on it is paid.
     pub fn record(&mut self, v: VertexIndex, at: Point2<f64>) {
         self.stood.insert(v, at);
-        self.owed.remove(&v);
+        if self.owed.remove(&v) {
+            self.repaid.insert(v);
+        }
     }
 
     /// The robot passed `p` (own odometry frame).
@@ -104,6 +113,9 @@ impl OwnVisits {
     pub fn check(&mut self, grid: &Grid, path_under_m: Option<f64>) {
         let limit_m = STOOD_FRACTION * grid.side_m;
         for (v, at) in &mut self.stood {
+            if self.repaid.contains(v) {
+                continue;
+            }
             let p = grid.point(*v);
             if (p - *at).norm() <= limit_m {
                 continue;
@@ -150,12 +162,14 @@ impl OwnVisits {
             .map(|(v, at)| (rename.apply(*v), *at))
             .collect();
         self.owed = self.owed.iter().map(|v| rename.apply(*v)).collect();
+        self.repaid = self.repaid.iter().map(|v| rename.apply(*v)).collect();
     }
 
     /// A new lattice: the old visits mean nothing on it.
     pub fn clear(&mut self) {
         self.stood.clear();
         self.owed.clear();
+        self.repaid.clear();
     }
 }
 
@@ -188,6 +202,24 @@ mod tests {
         visits.record(v, after.point(v));
         visits.check(&after, None);
         assert!(!visits.owes(v));
+    }
+
+    #[test]
+    fn a_repaid_visit_is_never_owed_again_however_the_grid_moves_on() {
+        let side_m = 2.0;
+        let turned = |deg: f64| Grid::new(Point2::new(0.0, 0.0), deg.to_radians(), side_m);
+        let (v, w) = (VertexIndex::new(15, 0), VertexIndex::new(0, 15));
+        let mut visits = OwnVisits::default();
+        visits.record(v, turned(0.0).point(v));
+        visits.record(w, turned(0.0).point(w));
+        visits.check(&turned(1.0), None);
+        assert!(visits.owes(v) && visits.owes(w));
+        visits.record(v, turned(1.0).point(v));
+        for deg in [2.0, 0.0, -1.0] {
+            visits.check(&turned(deg), None);
+            assert!(!visits.owes(v), "repaid at 1°, owed again at {deg}°");
+        }
+        assert!(visits.owes(w), "never repaid: still owed");
     }
 
     #[test]

@@ -1,8 +1,8 @@
 //! `own-visits` (item 19, [`crate::search::revisit`]): each robot remembers where it stood
 //! for its own visits; when its grid has since moved more than a fifth of a side away
 //! from there (alignment pulled it in after the visit), it goes back to that vertex (a
-//! target of its own, not shared: the map's join cannot undo a visit). Debts it cannot pay
-//! (nothing reachable) are forgiven.
+//! target of its own, not shared: the map's join cannot undo a visit), once per vertex.
+//! Debts it cannot pay (nothing reachable) are forgiven.
 
 use nalgebra::Point2;
 use trisearch_lattice::{VertexIndex, VertexState};
