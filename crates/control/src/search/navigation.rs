@@ -26,10 +26,12 @@ use nalgebra::Point2;
 use trisearch_lattice::raster::{EIGHT_MOVES, cuts_corner};
 
 use crate::search::bucket_queue::BucketQueue;
+use driven::RecentWay;
 use goal_bound::GoalBound;
 use route_memo::{RouteKey, RouteMemo};
 use unreachable_memo::{Query, UnreachableMemo};
 
+mod driven;
 mod goal_bound;
 mod route_memo;
 #[cfg(test)]
@@ -83,11 +85,13 @@ fn centre(c: Cell) -> Point2<f64> {
 }
 
 /// The inflated hit raster: per cell, how many recorded hits lie within the inflation
-/// radius of its centre.
+/// radius of its centre (a cell is blocked when some do), and the way the robot drove
+/// lately, which a way is looked for over only when the hits alone show none.
 #[derive(Debug, Clone)]
 pub struct NavMap {
     inflate_m: f64,
     chunks: BTreeMap<Cell, Box<[u16]>>,
+    recent_way: RecentWay,
     /// Bounding box of the cells ever stamped.
     bounds: Option<(Cell, Cell)>,
     /// Counts the changes of what a search sees: a cell turning blocked or free, the
@@ -113,6 +117,7 @@ impl NavMap {
             // NaN goes to 0 too; the cap keeps the stamp's square loop small.
             inflate_m: inflate_m.clamp(0.0, MAX_INFLATE_M).max(0.0),
             chunks: BTreeMap::new(),
+            recent_way: RecentWay::default(),
             bounds: None,
             version: 0,
             unreachable: RefCell::new(UnreachableMemo::default()),
@@ -183,6 +188,13 @@ impl NavMap {
         }
     }
 
+    /// The robot's centre is at `p` (the hits' frame) at `tick`: the way it drove is a
+    /// way out when the hits show none (see `driven`). Not a change a search on the hits
+    /// sees, so the version stays.
+    pub fn drive(&mut self, tick: u64, p: Point2<f64>) {
+        self.recent_way.drive(tick, p);
+    }
+
     /// Changes of what a search over the raster sees, so far.
     pub fn version(&self) -> u64 {
         self.version
@@ -193,11 +205,15 @@ impl NavMap {
         self.chunks.len()
     }
 
-    fn blocked_cell(&self, cell: Cell) -> bool {
+    fn hit_count(&self, cell: Cell) -> u16 {
         let key = (cell.0.div_euclid(CHUNK), cell.1.div_euclid(CHUNK));
-        self.chunks.get(&key).is_some_and(|chunk| {
-            chunk[(cell.1.rem_euclid(CHUNK) * CHUNK + cell.0.rem_euclid(CHUNK)) as usize] > 0
+        self.chunks.get(&key).map_or(0, |chunk| {
+            chunk[(cell.1.rem_euclid(CHUNK) * CHUNK + cell.0.rem_euclid(CHUNK)) as usize]
         })
+    }
+
+    fn blocked_cell(&self, cell: Cell) -> bool {
+        self.hit_count(cell) > 0
     }
 
     /// The [`BLOCKED`] flags of the cells from `lo` to `hi` (corners included), row by
@@ -261,28 +277,62 @@ impl NavMap {
         slack_m: f64,
         rank: impl Fn(usize) -> u32,
     ) -> Option<Route> {
-        let query = self.query(start, goals, max_length_m);
-        if self.known_unreachable(&query) {
-            return None;
-        }
         let key = RouteKey::new(self.version, start, goals, max_length_m, slack_m, &rank);
         if let Some(route) = self.last_route.borrow().get(&key) {
             return Some(route);
         }
+        let query = self.query(start, goals, max_length_m);
+        if let Some((search, reached)) =
+            self.on_hits(start, goals, max_length_m, Some(slack_m), query)
+        {
+            let route = best_route(&search, &reached, goals, &rank)?;
+            self.last_route.borrow_mut().remember(key, route.clone());
+            return Some(route);
+        }
+        // Not remembered: the way driven changes every tick, the version does not.
+        let (search, reached) = self.over_the_way_driven(start, goals, max_length_m, slack_m)?;
+        best_route(&search, &reached, goals, &rank)
+    }
+
+    /// A search on the hits alone: the goals reached (goal, window cell), none remembered
+    /// as such while the raster is unchanged.
+    fn on_hits(
+        &self,
+        start: Point2<f64>,
+        goals: &[Point2<f64>],
+        max_length_m: f64,
+        slack_m: Option<f64>,
+        query: Query,
+    ) -> Option<(Search, Vec<(usize, usize)>)> {
+        if self.known_unreachable(&query) {
+            return None;
+        }
         let mut search = self.search(start, goals, max_length_m, &query);
-        let reached = search.run(max_length_m, Some(slack_m));
+        let reached = search.run(max_length_m, slack_m);
         if reached.is_empty() {
             self.unreachable
                 .borrow_mut()
                 .remember(query, search.walls_only, search.flags);
             return None;
         }
-        let &(goal, end) = reached
-            .iter()
-            .min_by_key(|(g, k)| (rank(*g), search.cost[*k], *g))?;
-        let route = search.route(goals, goal, &search.chain(end), search.cost[end]);
-        self.last_route.borrow_mut().remember(key, route.clone());
-        Some(route)
+        Some((search, reached))
+    }
+
+    /// The same search with the cells of the way driven lately open: the way the robot
+    /// came in is a way out, whatever the hits say now.
+    fn over_the_way_driven(
+        &self,
+        start: Point2<f64>,
+        goals: &[Point2<f64>],
+        max_length_m: f64,
+        slack_m: f64,
+    ) -> Option<(Search, Vec<(usize, usize)>)> {
+        let mut search = Search::new(self, start, goals, max_length_m);
+        if !search.open_all(self.recent_way.cells().into_iter()) {
+            return None;
+        }
+        let reached = search.run(max_length_m, Some(slack_m));
+        (!reached.is_empty()).then_some((search, reached))
     }
 
     /// For every goal, whether it is reachable from `start` within `max_length_m`.
@@ -294,19 +344,10 @@ impl NavMap {
     ) -> Vec<bool> {
         let mut reached = vec![false; goals.len()];
         let query = self.query(start, goals, max_length_m);
-        if self.known_unreachable(&query) {
-            return reached;
-        }
-        let mut search = self.search(start, goals, max_length_m, &query);
-        let found = search.run(max_length_m, None);
-        if found.is_empty() {
-            self.unreachable
-                .borrow_mut()
-                .remember(query, search.walls_only, search.flags);
-            return reached;
-        }
-        for (goal, _) in found {
-            reached[goal] = true;
+        if let Some((_, found)) = self.on_hits(start, goals, max_length_m, None, query) {
+            for (goal, _) in found {
+                reached[goal] = true;
+            }
         }
         reached
     }
@@ -345,6 +386,19 @@ impl NavMap {
                 .all(|dy| (-escape..=escape).all(|dx| !self.blocked_cell((s.0 + dx, s.1 + dy))))
         })
     }
+}
+
+/// Among the goals a search reached, the lowest (rank, cost, goal), and the way there.
+fn best_route(
+    search: &Search,
+    reached: &[(usize, usize)],
+    goals: &[Point2<f64>],
+    rank: &impl Fn(usize) -> u32,
+) -> Option<Route> {
+    let &(goal, end) = reached
+        .iter()
+        .min_by_key(|(g, k)| (rank(*g), search.cost[*k], *g))?;
+    Some(search.route(goals, goal, &search.chain(end), search.cost[end]))
 }
 
 /// Before a new chunk at `key` of a raster's `chunks`: at [`MAX_CHUNKS`], forgets the
@@ -525,6 +579,18 @@ impl Search {
 
     fn xy(&self, k: usize) -> (i32, i32) {
         ((k as i32) % self.stride - 1, (k as i32) / self.stride - 1)
+    }
+
+    /// Unblocks the given cells (window cells, outside the window ignored); whether any
+    /// of them was blocked.
+    fn open_all(&mut self, cells: impl Iterator<Item = Cell>) -> bool {
+        let mut opened = false;
+        for (x, y) in cells {
+            let (x, y) = (x - self.lo.0, y - self.lo.1);
+            opened |= !self.free(x, y) && self.inside(x, y);
+            self.open(x, y);
+        }
+        opened
     }
 
     /// Unblocks window cell (x, y), if it is inside the window.
@@ -796,6 +862,56 @@ mod tests {
         let nav = wall_with_door(0.25);
         let reach = nav.reachable(Point2::new(3.0, 0.0), &[Point2::new(7.0, 0.0)], 12.0);
         assert_eq!(reach, vec![false]);
+    }
+
+    /// Drives the robot's centre from x = 3 to x = 7 m along y, a position a tick.
+    fn drive_across(nav: &mut NavMap, y: f64, first_tick: u64) -> u64 {
+        let mut tick = first_tick;
+        let mut x = 3.0;
+        while x <= 7.0 {
+            nav.drive(tick, Point2::new(x, y));
+            x += 0.07;
+            tick += 1;
+        }
+        tick
+    }
+
+    #[test]
+    fn a_door_the_robot_drove_through_lately_is_a_way_out_when_hits_close_it() {
+        let (inside, outside) = (Point2::new(3.0, 0.0), Point2::new(7.0, 0.0));
+        let mut nav = wall_with_door(0.5);
+        let tick = drive_across(&mut nav, 0.02, 0);
+        // The jambs seen again from elsewhere, a few centimetres off: shut on the hits.
+        nav.stamp(Point2::new(5.0, 0.28), 1);
+        nav.stamp(Point2::new(5.0, -0.28), 1);
+        assert_eq!(nav.reachable(inside, &[outside], 12.0), vec![false]);
+        let route = nav
+            .nearest(inside, &[outside], 12.0)
+            .expect("the way it came");
+        assert!(route.length_m < 4.5, "{route:?}");
+        // Two minutes on, the stretch through the door is forgotten.
+        nav.drive(tick + driven::KEEP_TICKS, inside);
+        assert!(nav.nearest(inside, &[outside], 12.0).is_none());
+    }
+
+    #[test]
+    fn the_way_driven_is_taken_only_when_the_hits_show_no_other() {
+        let (inside, outside) = (Point2::new(3.0, 3.0), Point2::new(7.0, 3.0));
+        // A stretch of the way that crosses the wall 3 m from the door: the belief
+        // drifted since, and the wall was seen there afterwards.
+        let mut nav = wall_with_door(0.5);
+        drive_across(&mut nav, 3.0, 0);
+        let route = nav
+            .nearest(inside, &[outside], 50.0)
+            .expect("through the door");
+        assert!(route.length_m > 6.5, "{route:?}");
+        // With the door shut as well, the way driven is all that is left.
+        let mut shut = wall_with_door(0.0);
+        drive_across(&mut shut, 3.0, 0);
+        let route = shut
+            .nearest(inside, &[outside], 12.0)
+            .expect("the way driven");
+        assert!(route.length_m < 4.5, "{route:?}");
     }
 
     #[test]

@@ -8,6 +8,7 @@ use nalgebra::Point2;
 use trisearch_lattice::{VertexIndex, VertexRecord};
 
 use crate::controller::ControllerContext;
+use crate::observation::Observation;
 use crate::search::core::Core;
 use crate::search::navigation::NavMap;
 use crate::search::params::Params;
@@ -39,6 +40,10 @@ impl Piece for RasterPlanning {
 
     fn raster_mut(&mut self) -> Option<&mut NavMap> {
         Some(&mut self.0)
+    }
+
+    fn on_sensed(&mut self, core: &Core, obs: &Observation) {
+        self.0.drive(obs.tick, core.here);
     }
 
     fn plan_to(&self, core: &Core, here: Point2<f64>, to: VertexIndex) -> Option<Plan> {
