@@ -205,15 +205,11 @@ impl NavMap {
         self.chunks.len()
     }
 
-    fn hit_count(&self, cell: Cell) -> u16 {
-        let key = (cell.0.div_euclid(CHUNK), cell.1.div_euclid(CHUNK));
-        self.chunks.get(&key).map_or(0, |chunk| {
-            chunk[(cell.1.rem_euclid(CHUNK) * CHUNK + cell.0.rem_euclid(CHUNK)) as usize]
-        })
-    }
-
     fn blocked_cell(&self, cell: Cell) -> bool {
-        self.hit_count(cell) > 0
+        let key = (cell.0.div_euclid(CHUNK), cell.1.div_euclid(CHUNK));
+        self.chunks.get(&key).is_some_and(|chunk| {
+            chunk[(cell.1.rem_euclid(CHUNK) * CHUNK + cell.0.rem_euclid(CHUNK)) as usize] > 0
+        })
     }
 
     /// The [`BLOCKED`] flags of the cells from `lo` to `hi` (corners included), row by
@@ -294,8 +290,8 @@ impl NavMap {
         best_route(&search, &reached, goals, &rank)
     }
 
-    /// A search on the hits alone: the goals reached (goal, window cell), none remembered
-    /// as such while the raster is unchanged.
+    /// A search on the hits alone: the goals reached (goal, window cell). One that reaches
+    /// none is remembered and not run again while the raster is unchanged.
     fn on_hits(
         &self,
         start: Point2<f64>,
