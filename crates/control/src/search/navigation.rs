@@ -324,14 +324,16 @@ impl NavMap {
         slack_m: f64,
     ) -> Option<(Search, Vec<(usize, usize)>)> {
         let mut search = Search::new(self, start, goals, max_length_m);
-        if !search.open_all(self.recent_way.cells().into_iter()) {
+        if !search.open_all(self.recent_way.cells()) {
             return None;
         }
         let reached = search.run(max_length_m, Some(slack_m));
         (!reached.is_empty()).then_some((search, reached))
     }
 
-    /// For every goal, whether it is reachable from `start` within `max_length_m`.
+    /// For every goal, whether it is reachable from `start` within `max_length_m`, on the
+    /// hits alone: map making vouches for a vertex with what the sonar shows, and the way
+    /// driven is only a way out for the planner.
     pub fn reachable(
         &self,
         start: Point2<f64>,
@@ -579,7 +581,7 @@ impl Search {
 
     /// Unblocks the given cells (window cells, outside the window ignored); whether any
     /// of them was blocked.
-    fn open_all(&mut self, cells: impl Iterator<Item = Cell>) -> bool {
+    fn open_all(&mut self, cells: impl IntoIterator<Item = Cell>) -> bool {
         let mut opened = false;
         for (x, y) in cells {
             let (x, y) = (x - self.lo.0, y - self.lo.1);
