@@ -66,6 +66,9 @@ pub struct Timeline {
     stages: Vec<Phase>,
     /// The digest of each robot's map per tick, tick-major (`Telemetry::map_digest`).
     map_digests: Vec<u64>,
+    /// Per robot per tick, tick-major: the lowest robot id of its radio component at the
+    /// end of the tick ([`crate::radio::Medium::components`]).
+    components: Vec<RobotId>,
     last_grid: Vec<Option<Grid>>,
     consensus: Vec<ConsensusSample>,
     last_consensus: Vec<Option<Grid>>,
@@ -82,6 +85,7 @@ impl Timeline {
             beliefs: Vec::new(),
             stages: Vec::new(),
             map_digests: Vec::new(),
+            components: Vec::new(),
             last_grid: vec![None; robots],
             consensus: Vec::new(),
             last_consensus: vec![None; robots],
@@ -113,12 +117,24 @@ impl Timeline {
             self.stages
                 .extend(std::iter::repeat_n(Phase::Consensus, robots));
             self.map_digests.extend(std::iter::repeat_n(0, robots));
-            return;
+        } else {
+            let last = self.stages.len() - robots;
+            self.beliefs.extend_from_within(last..);
+            self.stages.extend_from_within(last..);
+            self.map_digests.extend_from_within(last..);
         }
-        let last = self.stages.len() - robots;
-        self.beliefs.extend_from_within(last..);
-        self.stages.extend_from_within(last..);
-        self.map_digests.extend_from_within(last..);
+        // Alone until the medium says otherwise.
+        self.components.extend(0..robots as RobotId);
+    }
+
+    /// The radio components at the end of the open tick, a label per robot (see
+    /// [`Timeline::component`]).
+    pub fn record_components(&mut self, labels: &[RobotId]) {
+        let robots = self.robot_count();
+        let row = self.components.len().saturating_sub(robots);
+        for (slot, label) in self.components[row..].iter_mut().zip(labels) {
+            *slot = *label;
+        }
     }
 
     /// What robot `robot` reported after its step in the open tick: its belief (the
@@ -200,6 +216,15 @@ impl Timeline {
     /// The digest of robot `robot`'s map after its step in tick `tick`.
     pub fn map_digest(&self, tick: usize, robot: usize) -> Option<u64> {
         self.map_digests
+            .get(tick * self.robot_count() + robot)
+            .copied()
+    }
+
+    /// The lowest robot id of robot `robot`'s radio component at the end of tick `tick`:
+    /// two robots with the same label could hear each other then, directly or over
+    /// other robots.
+    pub fn component(&self, tick: usize, robot: usize) -> Option<RobotId> {
+        self.components
             .get(tick * self.robot_count() + robot)
             .copied()
     }

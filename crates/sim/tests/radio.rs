@@ -399,3 +399,50 @@ fn same_seed_same_deliveries() {
     assert_eq!(arrivals(&spec, 8, 500), arrivals(&spec, 8, 500));
     assert_ne!(arrivals(&spec, 8, 500), arrivals(&spec, 9, 500));
 }
+
+/// The components the medium reports: what a packet could cross, hop by hop.
+#[test]
+fn components_join_robots_in_range_over_relays_and_nothing_else() {
+    // 0 - 1 - 2 in a chain of 8 m hops (0 and 2 are 16 m apart), 3 alone 30 m out, 4 next
+    // to 0 but crashed, 5 beyond the wall at x = 5 from 6.
+    let positions = vec![
+        Point::new(-4.0, 0.0),
+        Point::new(4.0, 0.0),
+        Point::new(12.0, 0.0),
+        Point::new(40.0, 0.0),
+        Point::new(-4.0, 1.0),
+        Point::new(4.0, -20.0),
+        Point::new(6.0, -20.0),
+    ];
+    let mut listening = vec![true; positions.len()];
+    listening[4] = false;
+    let mut spec = RadioSpec::default();
+    let labels = |spec: &RadioSpec, tick: u64| {
+        medium(spec, 10.0, positions.len(), 1).components(tick, &positions, &listening, &WallAtFive)
+    };
+    assert_eq!(labels(&spec, 0), vec![0, 0, 0, 3, 4, 5, 5]);
+    spec.line_of_sight = true;
+    // The wall parts 5 from 6, and the chain between 1 and 2.
+    assert_eq!(labels(&spec, 0), vec![0, 0, 2, 3, 4, 5, 6]);
+    spec.line_of_sight = false;
+    spec.partitions.push(PartitionSpec {
+        start_s: 1.0,
+        end_s: 2.0,
+        groups: vec![vec![0], vec![1, 2]],
+    });
+    assert_eq!(labels(&spec, 15), vec![0, 1, 1, 3, 4, 5, 5], "partitioned");
+    assert_eq!(labels(&spec, 20), vec![0, 0, 0, 3, 4, 5, 5], "healed");
+    spec.blackouts.push(TimeWindowSpec {
+        start_s: 3.0,
+        end_s: 4.0,
+    });
+    assert_eq!(labels(&spec, 30), vec![0, 1, 2, 3, 4, 5, 6], "blackout");
+    spec.loss = Some(LossSpec::Bernoulli { probability: 0.97 });
+    assert_eq!(
+        labels(&spec, 0),
+        vec![0, 0, 0, 3, 4, 5, 5],
+        "lossy, not cut"
+    );
+    spec.loss = Some(LossSpec::Bernoulli { probability: 1.0 });
+    assert_eq!(labels(&spec, 0), vec![0, 1, 2, 3, 4, 5, 6], "radio cut");
+}

@@ -90,7 +90,7 @@ pub fn check_run(scenario: &Scenario, robots: u32, run: &RunFigures) -> Vec<Chec
     match run.convergence_s {
         Some(None) => fail(
             "maps converge after the heal",
-            "the live robots' maps never became equal after the partition healed".to_owned(),
+            "the connected robots' maps never became equal after the partition healed".to_owned(),
         ),
         Some(Some(t_s)) if t_s > CONVERGENCE_BOUND_S => fail(
             "maps converge after the heal",

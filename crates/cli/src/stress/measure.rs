@@ -1,10 +1,14 @@
 //! One run of the campaign: its world (the scenario's change, the team size, the seed), the
 //! run itself, and the figures the table and the checks read from its report.
 
+use std::collections::{BTreeMap, BTreeSet};
+
 use trisearch_control::{Algorithm, Phase};
 use trisearch_sim::radio::DropCounts;
+use trisearch_sim::radio::links::group_of;
 use trisearch_sim::scheduler::{RunOptions, RunOutcome, RunReport, run};
 use trisearch_sim::timeline::Timeline;
+use trisearch_world::spec::PartitionSpec;
 use trisearch_world::{Overrides, World};
 
 use crate::algorithms::Registry;
@@ -38,9 +42,9 @@ pub struct RunFigures {
     pub panics: Vec<String>,
     /// Robots crashed by the scenario.
     pub crashed: usize,
-    /// Seconds from the partition's heal until every live robot's map digest was the same
-    /// (each map then equals the union of the live team's); `Some(None)`: never; None: the
-    /// scenario has no heal.
+    /// Seconds from the partition's heal until every connected robot's map was the same as
+    /// the robots' it is connected to, over both sides (see `maps_agree`); `Some(None)`:
+    /// never; None: the scenario has no heal.
     pub convergence_s: Option<Option<f64>>,
     /// Stage 1 as the robots' telemetry shows it (None: the algorithm has no consensus),
     /// and the tolerances its checks allow in this world.
@@ -96,16 +100,10 @@ pub fn run_one(
     let mut options = RunOptions::new(algorithm).with_runs_at_once(runs_at_once);
     options.timeline = true;
     let report = run(world, &options).map_err(|e| e.to_string())?;
-    let heal_s = world
-        .radio
-        .partitions
-        .iter()
-        .map(|p| p.end_s)
-        .filter(|end_s| *end_s < world.time_limit_s)
-        .fold(None, |latest: Option<f64>, end_s| {
-            Some(latest.map_or(end_s, |l| l.max(end_s)))
-        });
-    let convergence_s = heal_s.map(|heal_s| convergence_after(&report, heal_s));
+    let convergence_s = healed_partition(world).map(|partition| {
+        let side_of = |robot: usize| group_of(partition, robot as u32);
+        convergence_after(&report, partition.end_s, &side_of)
+    });
     Ok(figures(planned, world, &report, convergence_s))
 }
 
@@ -148,32 +146,159 @@ fn figures(
     }
 }
 
-/// Seconds from `heal_s` to the first tick at which every live robot (not crashed, not
-/// failed by then) reports the same map digest; None if that never happens.
-fn convergence_after(report: &RunReport, heal_s: f64) -> Option<f64> {
+/// The partition that heals last within the time limit.
+fn healed_partition(world: &World) -> Option<&PartitionSpec> {
+    world
+        .radio
+        .partitions
+        .iter()
+        .filter(|p| p.end_s < world.time_limit_s)
+        .max_by(|a, b| a.end_s.total_cmp(&b.end_s))
+}
+
+/// Seconds from `heal_s` to the first tick at which the maps agree ([`maps_agree`]);
+/// None if that never happens.
+fn convergence_after(
+    report: &RunReport,
+    heal_s: f64,
+    side_of: &dyn Fn(usize) -> usize,
+) -> Option<f64> {
     let timeline = report.timeline.as_ref()?;
     let tick_s = report.sim_time_s / report.ticks.max(1) as f64;
     let first = (heal_s / tick_s).ceil() as usize;
     (first..timeline.ticks())
-        .find(|&tick| maps_agree(timeline, report, tick, tick as f64 * tick_s))
+        .find(|&tick| {
+            maps_agree(
+                timeline,
+                &live_at(report, tick as f64 * tick_s),
+                tick,
+                side_of,
+            )
+        })
         .map(|tick| tick as f64 * tick_s - heal_s)
 }
 
-fn maps_agree(timeline: &Timeline, report: &RunReport, tick: usize, t_s: f64) -> bool {
-    let live = (0..timeline.robot_count()).filter(|&robot| {
-        !report
-            .failed_robots
+/// Per robot, whether it is live (not crashed, not failed) at `t_s`.
+fn live_at(report: &RunReport, t_s: f64) -> Vec<bool> {
+    (0..report.robots)
+        .map(|robot| {
+            !report
+                .failed_robots
+                .iter()
+                .any(|f| f.robot as usize == robot && f.time_s <= t_s)
+        })
+        .collect()
+}
+
+/// Whether, at the end of `tick`, every connected robot's map is the union of what the
+/// robots it is connected to know: the live robots past stage 1 that the radio joins
+/// (directly or over others, [`Timeline::component`]) all hold one map digest, and one
+/// such component reaches every side of the partition. A robot out of everyone's range
+/// is not waited for (nothing can reach it); nor is a robot still in stage 1 (it has no
+/// map worth comparing yet).
+fn maps_agree(
+    timeline: &Timeline,
+    live: &[bool],
+    tick: usize,
+    side_of: &dyn Fn(usize) -> usize,
+) -> bool {
+    let mut by_component: BTreeMap<u32, Vec<(u64, usize)>> = BTreeMap::new();
+    for robot in (0..timeline.robot_count()).filter(|&r| live.get(r) == Some(&true)) {
+        if timeline.stage(tick, robot) == Some(Phase::Consensus) {
+            continue;
+        }
+        if let (Some(component), Some(digest)) = (
+            timeline.component(tick, robot),
+            timeline.map_digest(tick, robot),
+        ) {
+            by_component
+                .entry(component)
+                .or_default()
+                .push((digest, side_of(robot)));
+        }
+    }
+    let sides: BTreeSet<usize> = by_component.values().flatten().map(|(_, s)| *s).collect();
+    let equal = |members: &Vec<(u64, usize)>| members.iter().all(|(d, _)| *d == members[0].0);
+    let spans = |members: &Vec<(u64, usize)>| {
+        sides
             .iter()
-            .any(|f| f.robot as usize == robot && f.time_s <= t_s)
-    });
-    let mut digests = live.filter_map(|robot| {
-        // A robot still in stage 1 has no map worth comparing yet.
-        (timeline.stage(tick, robot) != Some(Phase::Consensus))
-            .then(|| timeline.map_digest(tick, robot))
-            .flatten()
-    });
-    match digests.next() {
-        Some(first) => digests.all(|d| d == first),
-        None => false,
+            .all(|side| members.iter().any(|(_, s)| s == side))
+    };
+    let members: Vec<&Vec<(u64, usize)>> = by_component.values().filter(|m| m.len() > 1).collect();
+    members.iter().all(|m| equal(m)) && members.iter().any(|m| spans(m))
+}
+
+#[cfg(test)]
+mod tests {
+    use trisearch_control::{OdometryPose, Telemetry};
+    use trisearch_world::{Point, Polygon, Pose};
+
+    use super::*;
+
+    /// A timeline of one tick: each robot's map digest and radio component, all past
+    /// stage 1.
+    fn one_tick(digests: &[u64], components: &[u32]) -> Timeline {
+        let region = Polygon {
+            vertices: vec![
+                Point::new(0.0, 0.0),
+                Point::new(10.0, 0.0),
+                Point::new(10.0, 10.0),
+            ],
+        };
+        let start = Pose {
+            x_m: 1.0,
+            y_m: 1.0,
+            heading_rad: 0.0,
+        };
+        let poses = vec![start; digests.len()];
+        let mut timeline = Timeline::new(&World::from_geometry("t", region, Vec::new(), poses));
+        timeline.begin_tick(0);
+        for (robot, digest) in digests.iter().enumerate() {
+            let telemetry = Telemetry {
+                phase: Phase::Search,
+                map_digest: *digest,
+                ..Telemetry::default()
+            };
+            let odometry = OdometryPose::default();
+            timeline.record_step(0, robot as u32, odometry, &telemetry, Vec::new());
+        }
+        timeline.record_components(components);
+        timeline
+    }
+
+    /// Robots 0 and 1 on one side, 2, 3 and 4 on the other.
+    fn side(robot: usize) -> usize {
+        usize::from(robot >= 2)
+    }
+
+    fn agree(digests: &[u64], components: &[u32], live: &[bool]) -> bool {
+        maps_agree(&one_tick(digests, components), live, 0, &side)
+    }
+
+    #[test]
+    fn a_robot_out_of_everyone_s_range_is_not_waited_for() {
+        let live = [true; 5];
+        // Robots 0-3 joined on one map; robot 4 alone with another.
+        assert!(agree(&[7, 7, 7, 7, 9], &[0, 0, 0, 0, 4], &live));
+        // Robot 4 joined to them but not yet merged: not converged.
+        assert!(!agree(&[7, 7, 7, 7, 9], &[0, 0, 0, 0, 0], &live));
+        // Nor when a crashed robot is the only odd one out in the component.
+        assert!(agree(
+            &[7, 7, 7, 7, 9],
+            &[0, 0, 0, 0, 0],
+            &[true, true, true, true, false]
+        ));
+    }
+
+    #[test]
+    fn the_two_sides_must_meet_and_every_joined_group_agree() {
+        let live = [true; 5];
+        // Each side on its own map, the sides apart: the heal changed nothing yet.
+        assert!(!agree(&[1, 1, 2, 2, 2], &[0, 0, 2, 2, 2], &live));
+        // Two groups spanning the sides, one of them still on two maps.
+        assert!(!agree(&[1, 3, 1, 3, 4], &[0, 1, 0, 1, 1], &live));
+        assert!(agree(&[1, 3, 1, 3, 3], &[0, 1, 0, 1, 1], &live));
+        // Everyone alone: nobody can agree with anybody.
+        assert!(!agree(&[1, 1, 1, 1, 1], &[0, 1, 2, 3, 4], &live));
     }
 }

@@ -19,14 +19,14 @@ use rand::RngExt;
 use rand_pcg::Pcg64;
 use trisearch_control::{Outgoing, Received, RobotId};
 use trisearch_world::Point;
-use trisearch_world::spec::RadioSpec;
+use trisearch_world::spec::{PathLossSpec, RadioSpec};
 
 use crate::neighbour_grid::NeighbourGrid;
 use crate::noise::standard_normal;
 
+use links::{Components, in_any_window, partitioned};
 pub use links::{LineOfSight, OpenSpace};
-use links::{in_any_window, partitioned};
-use loss::LossModel;
+use loss::{LossModel, expected_loss_rate};
 pub use stats::{DropCounts, RadioStats, RobotRadioStats};
 
 /// Default bound of a robot's send queue, packets.
@@ -209,26 +209,25 @@ impl Medium {
         line_of_sight: &dyn LineOfSight,
     ) {
         let dropped = &mut self.stats.per_robot[receiver as usize].dropped;
-        if blackout {
-            dropped.blackout += 1;
-            return;
-        }
-        if partitioned(&self.spec.partitions, t_s, sender, receiver) {
-            dropped.partition += 1;
-            return;
-        }
         let (from, to) = (positions[sender as usize], positions[receiver as usize]);
-        if self.spec.line_of_sight && line_of_sight.blocked(from, to) {
-            dropped.line_of_sight += 1;
+        if let Some(barrier) = barrier(
+            &self.spec,
+            t_s,
+            blackout,
+            [sender, receiver],
+            [from, to],
+            line_of_sight,
+        ) {
+            match barrier {
+                Barrier::Blackout => dropped.blackout += 1,
+                Barrier::Partition => dropped.partition += 1,
+                Barrier::LineOfSight => dropped.line_of_sight += 1,
+            }
             return;
         }
         if let Some(model) = &self.spec.path_loss {
-            // Distances below 1 m are clamped: the model is calibrated at 1 m.
-            let distance_m = (to - from).norm().max(1.0);
             let shadowing_db = model.shadowing_std_db * standard_normal(&mut self.rng);
-            let received_dbm =
-                model.tx_power_dbm - 10.0 * model.exponent * distance_m.log10() + shadowing_db;
-            if received_dbm < model.threshold_dbm {
+            if received_dbm(model, from, to) + shadowing_db < model.threshold_dbm {
                 dropped.path_loss += 1;
                 return;
             }
@@ -315,8 +314,99 @@ impl Medium {
         }
     }
 
+    /// Which robots the radio joins at the end of tick `tick`, directly or over others:
+    /// per robot, the lowest id in its component. A link is up between two listening
+    /// robots within range that no blackout, partition or (with `line_of_sight`) wall
+    /// separates and whose mean received power (no shadowing) clears the path-loss
+    /// threshold. Random loss, shadowing and corruption do not break a link: a lossy link
+    /// still carries some of what is sent over it, unless it loses or corrupts every
+    /// packet. For the timeline only: it draws nothing from the medium's random stream,
+    /// so recording it changes no run.
+    pub fn components(
+        &mut self,
+        tick: u64,
+        positions: &[Point],
+        listening: &[bool],
+        line_of_sight: &dyn LineOfSight,
+    ) -> Vec<RobotId> {
+        let t_s = tick as f64 * self.tick_s;
+        let blackout = in_any_window(&self.spec.blackouts, t_s);
+        let robots = positions.len();
+        let mut components = Components::new(robots);
+        let carries_nothing = self.spec.corrupt_probability >= 1.0
+            || self
+                .spec
+                .loss
+                .as_ref()
+                .is_some_and(|l| expected_loss_rate(l) >= 1.0);
+        if blackout || carries_nothing {
+            return components.labels();
+        }
+        self.neighbours
+            .rebuild(positions, self.comm_range_m.max(1e-6));
+        let listens = |r: usize| listening.get(r).copied().unwrap_or(false);
+        let mut near = std::mem::take(&mut self.receivers);
+        for a in (0..robots).filter(|&a| listens(a)) {
+            self.neighbours
+                .within(a, self.comm_range_m, positions, &mut near);
+            for b in near.iter().map(|&b| b as usize) {
+                if b <= a || !listens(b) || components.joined(a, b) {
+                    continue;
+                }
+                let ids = [a as RobotId, b as RobotId];
+                let (from, to) = (positions[a], positions[b]);
+                let walled = barrier(&self.spec, t_s, false, ids, [from, to], line_of_sight);
+                let faint = self
+                    .spec
+                    .path_loss
+                    .as_ref()
+                    .is_some_and(|m| received_dbm(m, from, to) < m.threshold_dbm);
+                if walled.is_none() && !faint {
+                    components.join(a, b);
+                }
+            }
+        }
+        self.receivers = near;
+        components.labels()
+    }
+
     /// Packets still queued at senders or in flight (for end-of-run accounting).
     pub fn pending(&self) -> usize {
         self.in_flight.len() + self.queues.iter().map(|q| q.frames.len()).sum::<usize>()
     }
+}
+
+/// What keeps a copy from its receiver before any random draw.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Barrier {
+    Blackout,
+    Partition,
+    LineOfSight,
+}
+
+/// The blackout, the scheduled partitions and (when the spec asks for it) the walls
+/// between robots `ids` at `points`, in that order.
+fn barrier(
+    spec: &RadioSpec,
+    t_s: f64,
+    blackout: bool,
+    ids: [RobotId; 2],
+    points: [Point; 2],
+    line_of_sight: &dyn LineOfSight,
+) -> Option<Barrier> {
+    if blackout {
+        return Some(Barrier::Blackout);
+    }
+    if partitioned(&spec.partitions, t_s, ids[0], ids[1]) {
+        return Some(Barrier::Partition);
+    }
+    (spec.line_of_sight && line_of_sight.blocked(points[0], points[1]))
+        .then_some(Barrier::LineOfSight)
+}
+
+/// The log-distance model's mean received power from `from` at `to`, dBm. Distances
+/// below 1 m are clamped: the model is calibrated at 1 m.
+fn received_dbm(model: &PathLossSpec, from: Point, to: Point) -> f64 {
+    let distance_m = (to - from).norm().max(1.0);
+    model.tx_power_dbm - 10.0 * model.exponent * distance_m.log10()
 }

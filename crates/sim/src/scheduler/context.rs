@@ -204,6 +204,15 @@ impl<'w> RunContext<'w> {
             &self.listening,
             &ArenaSight(&self.arena),
         );
+        if let Some(timeline) = &mut self.timeline {
+            let labels = self.medium.components(
+                self.tick - 1,
+                self.arena.positions(),
+                &self.listening,
+                &ArenaSight(&self.arena),
+            );
+            timeline.record_components(&labels);
+        }
     }
 
     /// The curves' and the recorder's samples at the end of the run.
