@@ -400,6 +400,9 @@ fn bench_quick_writes_every_figure() {
         assert_figures(row, &RUN_FIGURES, &report);
         assert_figures(&row["phases"], &PHASES, &report);
         assert!(row["floor"]["ticks"] == row["ticks"], "{row}");
+        // Measured, not left at the zero of runs that do not ask for it.
+        let controllers_s = row["phases"]["controllers_s"].as_f64();
+        assert!(controllers_s > Some(0.0), "controllers not measured: {row}");
     }
     assert!(wander.iter().all(|r| r["ticks"] == 20), "{report}");
     assert!(

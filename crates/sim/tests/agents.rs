@@ -231,3 +231,40 @@ fn every_number_of_wake_chains_steps_every_running_robot() {
         }
     }
 }
+
+/// Burns some CPU in every step, so that its time can be measured.
+struct Busy;
+
+impl Controller for Busy {
+    fn step(&mut self, observation: &Observation, _inbox: &[Received]) -> Reply {
+        let mut x = observation.tick as f64;
+        for k in 0..200_000 {
+            x = std::hint::black_box(x * 1.000_000_1 + f64::from(k % 7));
+        }
+        std::hint::black_box(x);
+        Reply::default()
+    }
+}
+
+/// The controllers' CPU time is summed only when asked for (`trisearch bench`): reading a
+/// thread's CPU clock is a system call, twice a step, that other runs do without.
+#[test]
+fn controller_time_is_measured_only_when_asked() {
+    for measure_controllers in [false, true] {
+        let options = AgentOptions {
+            measure_controllers,
+            ..AgentOptions::default()
+        };
+        let mut pool = AgentPool::spawn(|_| Box::new(Busy), (0..2).map(context).collect(), options)
+            .expect("threads start");
+        for tick in 0..5 {
+            pool.step(work(2, tick)).expect("tick");
+        }
+        let measured = pool.controller_time();
+        assert_eq!(
+            measured.is_zero(),
+            !measure_controllers,
+            "measure_controllers {measure_controllers}: {measured:?}"
+        );
+    }
+}

@@ -65,6 +65,7 @@ pub fn measure_run(
 ) -> Result<RunRow, String> {
     let mut options = RunOptions::new(algorithm);
     options.arena.record_period_ticks = record_period_ticks;
+    options.agents.measure_controllers = true;
     reset_peak_memory();
     let cpu_start = process_cpu_s();
     let sched_start = thread_schedstat_s();
@@ -195,7 +196,8 @@ fn sweep_run(
     sweep: &TableOne,
 ) -> Result<SweepRun, String> {
     let world = paper_528(robots, seed, sweep.time_limit_s)?;
-    let options = RunOptions::new(chosen).with_runs_at_once(sweep.jobs);
+    let mut options = RunOptions::new(chosen).with_runs_at_once(sweep.jobs);
+    options.agents.measure_controllers = true;
     let report = run(&world, &options).map_err(|e| e.to_string())?;
     Ok(SweepRun {
         robots,
@@ -285,6 +287,7 @@ pub fn measure_handshake(
     let options = AgentOptions {
         wake_chains,
         waiting: Some(waiting),
+        measure_controllers: true,
         ..AgentOptions::default()
     };
     let mut pool = AgentPool::spawn(idle.factory, contexts, options).map_err(|e| e.to_string())?;

@@ -61,6 +61,11 @@ pub struct AgentOptions {
     pub waiting: Option<Waiting>,
     /// How many runs share the machine's cores (a sweep's `--jobs`).
     pub runs_at_once: usize,
+    /// Whether each robot thread measures the CPU time its controller spends
+    /// ([`AgentPool::controller_time`]; `trisearch bench` asks for it). Off otherwise:
+    /// the thread's CPU clock is a system call, not a vDSO read, about 1 µs each, twice a
+    /// step, with the run queue's lock held (8 % of a `trisearch-holes` run's samples).
+    pub measure_controllers: bool,
 }
 
 impl Default for AgentOptions {
@@ -70,6 +75,7 @@ impl Default for AgentOptions {
             wake_chains: wake_chains_per_core(),
             waiting: None,
             runs_at_once: 1,
+            measure_controllers: false,
         }
     }
 }
@@ -251,8 +257,9 @@ impl AgentPool {
         self.running.get(id as usize).copied().unwrap_or(false)
     }
 
-    /// Time spent inside the controllers' `step` since the start, summed over every robot
-    /// thread (wall-clock time, for `trisearch bench`; never part of anything simulated).
+    /// CPU time spent inside the controllers' `step` since the start, summed over every
+    /// robot thread, with [`AgentOptions::measure_controllers`] (zero without; for
+    /// `trisearch bench`, never part of anything simulated).
     pub fn controller_time(&self) -> Duration {
         self.controller_time
     }
@@ -432,16 +439,12 @@ fn robot_thread(
         }
         let result = catch_unwind(AssertUnwindSafe(|| {
             let controller = controller.get_or_insert_with(|| factory(&context));
-            let started = thread_cpu_time();
+            let started = options.measure_controllers.then(thread_cpu_time);
             let reply = controller.step(&observation, &inbox);
             let telemetry = controller.telemetry();
             let events = controller.drain_events();
-            (
-                reply,
-                telemetry,
-                events,
-                thread_cpu_time().saturating_sub(started),
-            )
+            let spent = started.map_or(Duration::ZERO, |s| thread_cpu_time().saturating_sub(s));
+            (reply, telemetry, events, spent)
         }));
         if shared.chains > 0 {
             shared.wake_next(position);
