@@ -404,7 +404,7 @@ fn same_seed_same_deliveries() {
 #[test]
 fn components_join_robots_in_range_over_relays_and_nothing_else() {
     // 0 - 1 - 2 in a chain of 8 m hops (0 and 2 are 16 m apart), 3 alone 30 m out, 4 next
-    // to 0 but crashed, 5 beyond the wall at x = 5 from 6.
+    // to 0 but crashed or mute (it passes nothing on), 5 beyond the wall at x = 5 from 6.
     let positions = vec![
         Point::new(-4.0, 0.0),
         Point::new(4.0, 0.0),
@@ -445,4 +445,10 @@ fn components_join_robots_in_range_over_relays_and_nothing_else() {
     );
     spec.loss = Some(LossSpec::Bernoulli { probability: 1.0 });
     assert_eq!(labels(&spec, 0), vec![0, 1, 2, 3, 4, 5, 6], "radio cut");
+    spec.loss = None;
+    spec.bandwidth_bytes_per_tick = Some(0);
+    assert_eq!(labels(&spec, 0), vec![0, 1, 2, 3, 4, 5, 6], "no bandwidth");
+    spec.bandwidth_bytes_per_tick = None;
+    spec.queue_packets = Some(0);
+    assert_eq!(labels(&spec, 0), vec![0, 1, 2, 3, 4, 5, 6], "no queue");
 }

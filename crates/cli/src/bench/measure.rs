@@ -287,7 +287,6 @@ pub fn measure_handshake(
     let options = AgentOptions {
         wake_chains,
         waiting: Some(waiting),
-        measure_controllers: true,
         ..AgentOptions::default()
     };
     let mut pool = AgentPool::spawn(idle.factory, contexts, options).map_err(|e| e.to_string())?;

@@ -190,12 +190,12 @@ fn live_at(report: &RunReport, t_s: f64) -> Vec<bool> {
         .collect()
 }
 
-/// Whether, at the end of `tick`, every connected robot's map is the union of what the
-/// robots it is connected to know: the live robots past stage 1 that the radio joins
-/// (directly or over others, [`Timeline::component`]) all hold one map digest, and one
-/// such component reaches every side of the partition. A robot out of everyone's range
-/// is not waited for (nothing can reach it); nor is a robot still in stage 1 (it has no
-/// map worth comparing yet).
+/// Whether, at the end of `tick`, the connected robots' maps agree: among the live robots
+/// past stage 1, those the radio joins (directly or over others, [`Timeline::component`])
+/// all hold one map digest, and one such group has robots of every side of the partition
+/// that has any such robot. A robot out of everyone's range is not waited for (nothing
+/// can reach it) unless it is all that is left of its side; a robot still in stage 1
+/// has no map worth comparing yet; one such robot alone has nothing to agree with.
 fn maps_agree(
     timeline: &Timeline,
     live: &[bool],
@@ -224,6 +224,9 @@ fn maps_agree(
             .iter()
             .all(|side| members.iter().any(|(_, s)| s == side))
     };
+    if by_component.values().map(Vec::len).sum::<usize>() == 1 {
+        return true;
+    }
     let members: Vec<&Vec<(u64, usize)>> = by_component.values().filter(|m| m.len() > 1).collect();
     members.iter().all(|m| equal(m)) && members.iter().any(|m| spans(m))
 }
@@ -300,5 +303,11 @@ mod tests {
         assert!(agree(&[1, 3, 1, 3, 3], &[0, 1, 0, 1, 1], &live));
         // Everyone alone: nobody can agree with anybody.
         assert!(!agree(&[1, 1, 1, 1, 1], &[0, 1, 2, 3, 4], &live));
+        // The one robot left alive has nothing to agree with.
+        let last = [false, false, true, false, false];
+        assert!(agree(&[1, 1, 1, 1, 1], &[0, 1, 2, 3, 4], &last));
+        // Robot 0 is all that is left of its side, and out of range: waited for.
+        let side_a_one = [true, false, true, true, true];
+        assert!(!agree(&[1, 1, 2, 2, 2], &[0, 1, 2, 2, 2], &side_a_one));
     }
 }

@@ -315,59 +315,78 @@ impl Medium {
     }
 
     /// Which robots the radio joins at the end of tick `tick`, directly or over others:
-    /// per robot, the lowest id in its component. A link is up between two listening
-    /// robots within range that no blackout, partition or (with `line_of_sight`) wall
-    /// separates and whose mean received power (no shadowing) clears the path-loss
-    /// threshold. Random loss, shadowing and corruption do not break a link: a lossy link
-    /// still carries some of what is sent over it, unless it loses or corrupts every
-    /// packet. For the timeline only: it draws nothing from the medium's random stream,
-    /// so recording it changes no run.
+    /// per robot, the lowest id in its component. A link is up between two robots that
+    /// both send and listen (`talking`: not crashed, not mute) and that [`Medium::link_up`]
+    /// joins. For the timeline only: it draws nothing from the medium's random stream, so
+    /// recording it changes no run.
     pub fn components(
         &mut self,
         tick: u64,
         positions: &[Point],
-        listening: &[bool],
+        talking: &[bool],
         line_of_sight: &dyn LineOfSight,
     ) -> Vec<RobotId> {
         let t_s = tick as f64 * self.tick_s;
-        let blackout = in_any_window(&self.spec.blackouts, t_s);
         let robots = positions.len();
         let mut components = Components::new(robots);
-        let carries_nothing = self.spec.corrupt_probability >= 1.0
-            || self
-                .spec
-                .loss
-                .as_ref()
-                .is_some_and(|l| expected_loss_rate(l) >= 1.0);
-        if blackout || carries_nothing {
+        if in_any_window(&self.spec.blackouts, t_s) || self.carries_nothing() {
             return components.labels();
         }
         self.neighbours
             .rebuild(positions, self.comm_range_m.max(1e-6));
-        let listens = |r: usize| listening.get(r).copied().unwrap_or(false);
+        let talks = |r: usize| talking.get(r).copied().unwrap_or(false);
         let mut near = std::mem::take(&mut self.receivers);
-        for a in (0..robots).filter(|&a| listens(a)) {
+        for a in (0..robots).filter(|&a| talks(a)) {
             self.neighbours
                 .within(a, self.comm_range_m, positions, &mut near);
             for b in near.iter().map(|&b| b as usize) {
-                if b <= a || !listens(b) || components.joined(a, b) {
-                    continue;
-                }
-                let ids = [a as RobotId, b as RobotId];
-                let (from, to) = (positions[a], positions[b]);
-                let walled = barrier(&self.spec, t_s, false, ids, [from, to], line_of_sight);
-                let faint = self
-                    .spec
-                    .path_loss
-                    .as_ref()
-                    .is_some_and(|m| received_dbm(m, from, to) < m.threshold_dbm);
-                if walled.is_none() && !faint {
+                if b > a
+                    && talks(b)
+                    && !components.joined(a, b)
+                    && self.link_up(t_s, [a, b], positions, line_of_sight)
+                {
                     components.join(a, b);
                 }
             }
         }
         self.receivers = near;
         components.labels()
+    }
+
+    /// Whether no packet can get through at all: every one lost or corrupted, or no queue
+    /// or bandwidth to send it.
+    fn carries_nothing(&self) -> bool {
+        let spec = &self.spec;
+        spec.corrupt_probability >= 1.0
+            || self.queue_bound == 0
+            || spec.bandwidth_bytes_per_tick == Some(0)
+            || spec
+                .loss
+                .as_ref()
+                .is_some_and(|l| expected_loss_rate(l) >= 1.0)
+    }
+
+    /// Whether the two robots in range can exchange packets at `t_s`: no partition or
+    /// (with `line_of_sight`) wall between them either way, and a mean received power (no
+    /// shadowing) over the path-loss threshold. Random loss, shadowing and corruption do
+    /// not break a link: a lossy link still carries some of what is sent over it.
+    fn link_up(
+        &self,
+        t_s: f64,
+        pair: [usize; 2],
+        positions: &[Point],
+        line_of_sight: &dyn LineOfSight,
+    ) -> bool {
+        let ids = pair.map(|r| r as RobotId);
+        let (from, to) = (positions[pair[0]], positions[pair[1]]);
+        let spec = &self.spec;
+        let walled = barrier(spec, t_s, false, ids, [from, to], line_of_sight)
+            .or_else(|| barrier(spec, t_s, false, ids, [to, from], line_of_sight));
+        let faint = spec
+            .path_loss
+            .as_ref()
+            .is_some_and(|m| received_dbm(m, from, to) < m.threshold_dbm);
+        walled.is_none() && !faint
     }
 
     /// Packets still queued at senders or in flight (for end-of-run accounting).

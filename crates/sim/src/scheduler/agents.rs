@@ -63,8 +63,8 @@ pub struct AgentOptions {
     pub runs_at_once: usize,
     /// Whether each robot thread measures the CPU time its controller spends
     /// ([`AgentPool::controller_time`]; `trisearch bench` asks for it). Off otherwise:
-    /// the thread's CPU clock is a system call, not a vDSO read, about 1 µs each, twice a
-    /// step, with the run queue's lock held (8 % of a `trisearch-holes` run's samples).
+    /// the thread's CPU clock is a system call that takes the run queue's lock, not a
+    /// vDSO read, twice a step (docs/benchmarks.md, "controllers").
     pub measure_controllers: bool,
 }
 

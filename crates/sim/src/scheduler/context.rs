@@ -205,10 +205,14 @@ impl<'w> RunContext<'w> {
             &ArenaSight(&self.arena),
         );
         if let Some(timeline) = &mut self.timeline {
+            // A mute robot hears but passes nothing on: no link of the maps' join.
+            let talking: Vec<bool> = (0..self.listening.len())
+                .map(|id| !self.faults.is_silent(id as RobotId))
+                .collect();
             let labels = self.medium.components(
                 self.tick - 1,
                 self.arena.positions(),
-                &self.listening,
+                &talking,
                 &ArenaSight(&self.arena),
             );
             timeline.record_components(&labels);

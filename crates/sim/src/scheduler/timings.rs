@@ -19,8 +19,9 @@ pub struct PhaseTimes {
     /// The scheduler's lockstep exchange with the robot threads: from leaving the first
     /// request to reading the last reply (it contains the controllers' time).
     pub exchange_s: f64,
-    /// Time inside `Controller::step` (and `telemetry`), summed over every robot thread;
-    /// with several cores it can exceed the exchange.
+    /// CPU time inside `Controller::step` (and `telemetry`), summed over every robot
+    /// thread; with several cores it can exceed the exchange. Zero unless the run asked
+    /// for it (`AgentOptions::measure_controllers`, as `trisearch bench` does).
     pub controllers_s: f64,
     /// Commands, physics sub-steps, odometry.
     pub physics_s: f64,
