@@ -238,7 +238,7 @@ struct Busy;
 impl Controller for Busy {
     fn step(&mut self, observation: &Observation, _inbox: &[Received]) -> Reply {
         let mut x = observation.tick as f64;
-        for k in 0..200_000 {
+        for k in 0..20_000 {
             x = std::hint::black_box(x * 1.000_000_1 + f64::from(k % 7));
         }
         std::hint::black_box(x);
@@ -257,7 +257,9 @@ fn controller_time_is_measured_only_when_asked() {
         };
         let mut pool = AgentPool::spawn(|_| Box::new(Busy), (0..2).map(context).collect(), options)
             .expect("threads start");
-        for tick in 0..5 {
+        // A step in four is timed: 40 steps leave none untimed only by a fluke the fixed
+        // samplers do not make.
+        for tick in 0..20 {
             pool.step(work(2, tick)).expect("tick");
         }
         let measured = pool.controller_time();

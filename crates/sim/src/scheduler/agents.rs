@@ -31,6 +31,7 @@ use trisearch_control::{
 };
 
 use crate::SimError;
+use crate::scheduler::controller_clock::{ControllerTime, Sampler, thread_cpu_time};
 use crate::scheduler::waiting::Waiting;
 
 /// Stack of each robot thread. Controllers keep their maps on the heap (the search
@@ -64,7 +65,7 @@ pub struct AgentOptions {
     /// Whether each robot thread measures the CPU time its controller spends
     /// ([`AgentPool::controller_time`]; `trisearch bench` asks for it). Off otherwise:
     /// the thread's CPU clock is a system call that takes the run queue's lock, not a
-    /// vDSO read, twice a step (docs/benchmarks.md, "controllers").
+    /// vDSO read ([`crate::scheduler::controller_clock`]).
     pub measure_controllers: bool,
 }
 
@@ -94,9 +95,9 @@ enum Request {
 // allocation per robot and tick.
 #[allow(clippy::large_enum_variant)]
 enum Response {
-    /// The reply, the controller's telemetry and events, and the time spent in the
-    /// controller.
-    Stepped(Reply, Telemetry, Vec<ControllerEvent>, Duration),
+    /// The reply, the controller's telemetry and events, and the CPU time spent in the
+    /// controller if this step was timed.
+    Stepped(Reply, Telemetry, Vec<ControllerEvent>, Option<Duration>),
     Panicked(String),
 }
 
@@ -190,8 +191,8 @@ pub struct AgentPool {
     shared: Arc<Shared>,
     handles: Vec<Option<JoinHandle<()>>>,
     running: Vec<bool>,
-    /// Time spent inside the controllers' `step`, summed over every robot thread.
-    controller_time: Duration,
+    /// CPU time spent inside the controllers' `step`, sampled.
+    controller_time: ControllerTime,
 }
 
 impl std::fmt::Debug for AgentPool {
@@ -225,7 +226,7 @@ impl AgentPool {
             shared: Arc::clone(&shared),
             handles: Vec::with_capacity(contexts.len()),
             running: vec![true; contexts.len()],
-            controller_time: Duration::ZERO,
+            controller_time: ControllerTime::default(),
         };
         for (index, context) in contexts.into_iter().enumerate() {
             let id = context.id;
@@ -258,10 +259,11 @@ impl AgentPool {
     }
 
     /// CPU time spent inside the controllers' `step` since the start, summed over every
-    /// robot thread, with [`AgentOptions::measure_controllers`] (zero without; for
-    /// `trisearch bench`, never part of anything simulated).
+    /// robot thread, with [`AgentOptions::measure_controllers`] (zero without): one step
+    /// in [`SAMPLE_EVERY`](crate::scheduler::controller_clock::SAMPLE_EVERY) timed and
+    /// scaled up. For `trisearch bench`, never part of anything simulated.
     pub fn controller_time(&self) -> Duration {
-        self.controller_time
+        self.controller_time.estimate()
     }
 
     /// Stops a robot's controller for good (a crash fault); its thread ends.
@@ -308,7 +310,7 @@ impl AgentPool {
                 .take();
             outcomes[id] = match response {
                 Some(Response::Stepped(reply, telemetry, events, spent)) => {
-                    self.controller_time += spent;
+                    self.controller_time.add(spent);
                     Outcome::Stepped(reply, telemetry, events)
                 }
                 Some(Response::Panicked(message)) => {
@@ -388,14 +390,6 @@ fn jitter(state: &mut u64, max_us: u32) {
     std::thread::sleep(Duration::from_micros(sleep_us));
 }
 
-/// CPU time of the calling thread. A controller's time is measured in CPU time, not wall
-/// time: with thousands of robot threads runnable, a thread is often descheduled inside
-/// `step`, and wall time would count the other threads' work as its own.
-fn thread_cpu_time() -> Duration {
-    let t = rustix::time::clock_gettime(rustix::time::ClockId::ThreadCPUTime);
-    Duration::new(t.tv_sec as u64, t.tv_nsec as u32)
-}
-
 /// Waits until robot `index`'s mailbox holds a request newer than `seen`, and takes it
 /// (None: the mailbox was poisoned).
 fn next_request(shared: &Shared, index: usize, seen: &mut u64) -> Option<Request> {
@@ -427,6 +421,7 @@ fn robot_thread(
 ) {
     let mut controller: Option<Box<dyn Controller>> = None;
     let mut jitter_state = u64::from(context.id).wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+    let mut sampler = Sampler::new(context.id);
     let mut seen = 0;
     while let Some(Request::Step {
         observation,
@@ -439,11 +434,12 @@ fn robot_thread(
         }
         let result = catch_unwind(AssertUnwindSafe(|| {
             let controller = controller.get_or_insert_with(|| factory(&context));
-            let started = options.measure_controllers.then(thread_cpu_time);
+            let timed = options.measure_controllers && sampler.due();
+            let started = timed.then(thread_cpu_time);
             let reply = controller.step(&observation, &inbox);
             let telemetry = controller.telemetry();
             let events = controller.drain_events();
-            let spent = started.map_or(Duration::ZERO, |s| thread_cpu_time().saturating_sub(s));
+            let spent = started.map(|s| thread_cpu_time().saturating_sub(s));
             (reply, telemetry, events, spent)
         }));
         if shared.chains > 0 {

@@ -3,6 +3,7 @@
 pub mod agents;
 mod applied_faults;
 pub mod context;
+pub mod controller_clock;
 pub mod faults;
 pub mod run;
 pub mod timings;
