@@ -7,8 +7,8 @@ use crate::stress::measure::RunFigures;
 use crate::stress::scenarios::{Expectation, RADIO_CUT, Scenario};
 use crate::stress::table::median;
 
-/// After a partition heals, every live robot's map must equal the team's union within
-/// this many seconds.
+/// After a partition heals, the connected robots' maps must agree (`maps_agree` in
+/// `measure.rs`) within this many seconds.
 pub const CONVERGENCE_BOUND_S: f64 = 60.0;
 
 /// A failed check.
