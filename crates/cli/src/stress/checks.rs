@@ -68,7 +68,9 @@ pub fn check_run(scenario: &Scenario, robots: u32, run: &RunFigures) -> Vec<Chec
         };
         fail("ends by itself", why);
     }
-    if expected && run.ended_by_itself() && !run.complete() {
+    // The issue asks the acceptance coverage of a team connected over time: robots that
+    // never shared a map search alone, which the radio cut measures.
+    if expected && run.connected_over_time && run.ended_by_itself() && !run.complete() {
         fail(
             "acceptance coverage",
             format!(

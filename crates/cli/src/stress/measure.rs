@@ -5,7 +5,7 @@ use std::collections::{BTreeMap, BTreeSet};
 
 use trisearch_control::{Algorithm, Phase};
 use trisearch_sim::radio::DropCounts;
-use trisearch_sim::radio::links::group_of;
+use trisearch_sim::radio::links::{Components, group_of};
 use trisearch_sim::scheduler::{RunOptions, RunOutcome, RunReport, run};
 use trisearch_sim::timeline::Timeline;
 use trisearch_world::spec::PartitionSpec;
@@ -46,6 +46,10 @@ pub struct RunFigures {
     /// the robots' it is connected to, over both sides (see `maps_agree`); `Some(None)`:
     /// never; None: the scenario has no heal.
     pub convergence_s: Option<Option<f64>>,
+    /// Whether every robot could reach every other over time: joined by the radio's
+    /// links of one tick or another, hop by hop across the run (the issue's "team
+    /// connected over time", under which the acceptance coverage is checked).
+    pub connected_over_time: bool,
     /// Stage 1 as the robots' telemetry shows it (None: the algorithm has no consensus),
     /// and the tolerances its checks allow in this world.
     pub consensus: Option<ConsensusFigures>,
@@ -137,6 +141,10 @@ fn figures(
         panics,
         crashed: world.faults.crashes.len(),
         convergence_s,
+        connected_over_time: report
+            .timeline
+            .as_ref()
+            .is_some_and(team_connected_over_time),
         consensus: report.timeline.as_ref().and_then(|timeline| {
             let samples = timeline.consensus();
             (!samples.is_empty()).then(|| consensus_figures(samples, report.robots))
@@ -176,6 +184,29 @@ fn convergence_after(
             )
         })
         .map(|tick| tick as f64 * tick_s - heal_s)
+}
+
+/// Whether the radio's components, tick after tick, join every robot to every other
+/// (two robots in one component at some tick are joined from then on, for the maps they
+/// exchanged; a chain of such meetings joins its ends).
+fn team_connected_over_time(timeline: &Timeline) -> bool {
+    let robots = timeline.robot_count();
+    let mut joined = Components::new(robots);
+    let mut first_of: Vec<Option<usize>> = vec![None; robots];
+    for tick in 0..timeline.ticks() {
+        first_of.fill(None);
+        for robot in 0..robots {
+            let Some(label) = timeline.component(tick, robot) else {
+                continue;
+            };
+            match first_of.get_mut(label as usize) {
+                Some(Some(first)) => joined.join(*first, robot),
+                Some(slot) => *slot = Some(robot),
+                None => {}
+            }
+        }
+    }
+    (1..robots).all(|robot| joined.joined(0, robot))
 }
 
 /// Per robot, whether it is live (not crashed, not failed) at `t_s`.
@@ -267,6 +298,19 @@ mod tests {
         }
         timeline.record_components(components);
         timeline
+    }
+
+    #[test]
+    fn a_team_is_connected_over_time_when_its_meetings_chain_everyone() {
+        // Tick 0: robots 0 and 1 meet; tick 1: robots 1 and 2, robot 3 still alone.
+        let mut timeline = one_tick(&[1, 1, 1, 1], &[0, 0, 2, 3]);
+        timeline.begin_tick(1);
+        timeline.record_components(&[0, 1, 1, 3]);
+        assert!(!team_connected_over_time(&timeline));
+        // Tick 2: robots 2 and 3, so a chain of meetings joins robot 3 to robot 0.
+        timeline.begin_tick(2);
+        timeline.record_components(&[0, 1, 2, 2]);
+        assert!(team_connected_over_time(&timeline));
     }
 
     /// Robots 0 and 1 on one side, 2, 3 and 4 on the other.

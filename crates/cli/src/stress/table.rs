@@ -47,6 +47,7 @@ fn lowest(values: impl Iterator<Item = f64>) -> Option<f64> {
 struct RowFigures {
     ended: usize,
     complete: usize,
+    connected: usize,
     time_median_s: Option<f64>,
     time_p90_s: Option<f64>,
     stage_1_median_s: Option<f64>,
@@ -112,6 +113,7 @@ fn row_figures(runs: &[&RunFigures]) -> RowFigures {
         origin_growth_max_m: highest(|c| c.origin_growth_m),
         ended: runs.iter().filter(|r| r.ended_by_itself()).count(),
         complete: runs.iter().filter(|r| r.complete()).count(),
+        connected: runs.iter().filter(|r| r.connected_over_time).count(),
         time_median_s: median(times.clone()),
         time_p90_s: quantile(times, 0.9),
         stage_1_median_s: median(runs.iter().filter_map(|r| r.stage_1_time_s).collect()),
@@ -129,11 +131,12 @@ fn row_figures(runs: &[&RunFigures]) -> RowFigures {
     }
 }
 
-const MD_HEADER: [&str; 16] = [
+const MD_HEADER: [&str; 17] = [
     "scenario",
     "runs",
     "ended by itself",
     "complete",
+    "team connected over time",
     "mission time median (s)",
     "p90 (s)",
     "stage 1 median (s)",
@@ -179,6 +182,7 @@ pub fn markdown(rows: &[Row]) -> String {
             row.runs.len().to_string(),
             format!("{}/{}", f.ended, row.runs.len()),
             complete,
+            format!("{}/{}", f.connected, row.runs.len()),
             fixed(f.time_median_s, 1),
             fixed(f.time_p90_s, 1),
             fixed(f.stage_1_median_s, 1),
@@ -225,7 +229,7 @@ pub fn csv(rows: &[Row]) -> String {
     let number = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v}"));
     let drops: Vec<String> = DROP_CAUSES.iter().map(|c| format!("dropped_{c}")).collect();
     let mut out = format!(
-        "scenario,runs,ended_by_itself,complete,completion_expected,mission_time_median_s,mission_time_p90_s,\
+        "scenario,runs,ended_by_itself,complete,completion_expected,connected_over_time,mission_time_median_s,mission_time_p90_s,\
 stage_1_time_median_s,grids_after_stage_1_mean,grids_final_mean,area_coverage_min,vertex_coverage_min,\
 sent_packets_mean,sent_bytes_mean,{},map_convergence_max_s,maps_never_converged,\
 stage_1_angle_outside_max_deg,stage_1_angle_growth_max_deg,stage_1_origin_growth_max_m\n",
@@ -239,6 +243,7 @@ stage_1_angle_outside_max_deg,stage_1_angle_growth_max_deg,stage_1_origin_growth
             f.ended.to_string(),
             f.complete.to_string(),
             row.exempt.is_none().to_string(),
+            f.connected.to_string(),
             number(f.time_median_s),
             number(f.time_p90_s),
             number(f.stage_1_median_s),
