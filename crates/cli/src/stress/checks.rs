@@ -116,7 +116,12 @@ pub fn check_talking(
     runs: &[&RunFigures],
     radio_cut: &[&RunFigures],
 ) -> Option<CheckFailure> {
-    if scenario.expectation(robots) != Expectation::Complete || radio_cut.is_empty() {
+    // The condition, as for the acceptance coverage: a team that never shared a
+    // map is the radio cut itself.
+    if scenario.expectation(robots) != Expectation::Complete
+        || radio_cut.is_empty()
+        || !runs.iter().all(|r| r.connected_over_time)
+    {
         return None;
     }
     let time = |runs: &[&RunFigures]| median(runs.iter().map(|r| r.sim_time_s).collect());
