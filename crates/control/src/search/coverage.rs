@@ -232,14 +232,34 @@ impl SightMap {
             && neighbours4(c).any(|n| self.flags(n) & OWN_SEEN != 0)
     }
 
-    /// Every frontier cell, in cell order.
+    /// Every frontier cell, in cell order: the neighbours of the cells the own sonar
+    /// showed empty that are not seen, not near an own view and not given up. A
+    /// neighbour in the same chunk is read from it directly (a map lookup per cell was a
+    /// tenth of a `trisearch-holes` run).
     pub fn frontier(&self) -> Vec<Cell> {
-        let mut found: Vec<Cell> = self
-            .cells_where(|flags| flags & OWN_SEEN != 0)
-            .into_iter()
-            .flat_map(neighbours4)
-            .filter(|c| self.is_frontier(*c))
-            .collect();
+        let mut found = Vec::new();
+        for (key, chunk) in &self.chunks {
+            let origin = (key.0 * CHUNK, key.1 * CHUNK);
+            for (k, flags) in chunk.iter().enumerate() {
+                if flags & OWN_SEEN == 0 {
+                    continue;
+                }
+                let k = k as i32;
+                let c = (origin.0 + k % CHUNK, origin.1 + k / CHUNK);
+                for n in neighbours4(c) {
+                    let inside = (0..CHUNK).contains(&(n.0 - origin.0))
+                        && (0..CHUNK).contains(&(n.1 - origin.1));
+                    let flags = if inside {
+                        chunk[index(n)]
+                    } else {
+                        self.flags(n)
+                    };
+                    if flags & (SEEN | NEAR | DROPPED) == 0 {
+                        found.push(n);
+                    }
+                }
+            }
+        }
         found.sort_unstable();
         found.dedup();
         found
@@ -432,6 +452,44 @@ mod tests {
                 }
             })
             .collect()
+    }
+
+    /// The frontier by its definition: the neighbours of own-seen cells that
+    /// `is_frontier` accepts, looked up one by one.
+    fn frontier_by_definition(map: &SightMap) -> Vec<Cell> {
+        let mut found: Vec<Cell> = map
+            .cells_where(|flags| flags & OWN_SEEN != 0)
+            .into_iter()
+            .flat_map(neighbours4)
+            .filter(|c| map.is_frontier(*c))
+            .collect();
+        found.sort_unstable();
+        found.dedup();
+        found
+    }
+
+    #[test]
+    fn the_frontier_read_chunk_by_chunk_is_the_frontier_by_definition() {
+        use rand::{RngExt, SeedableRng};
+        for seed in 1..=20u64 {
+            let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
+            let mut map = SightMap::default();
+            for _ in 0..rng.random_range(1..12) {
+                let at = Point2::new(rng.random_range(-6.0..6.0), rng.random_range(-6.0..6.0));
+                let reach: Vec<f64> = (0..16).map(|_| rng.random_range(0.3..4.0)).collect();
+                map.mark_view(
+                    at,
+                    &ring(16, |a| reach[(a / TAU * 16.0) as usize % 16]),
+                    1.15,
+                );
+                if rng.random_bool(0.3) {
+                    map.mark_covered_by_team(at + nalgebra::Vector2::new(1.0, 0.5));
+                }
+            }
+            let expected = frontier_by_definition(&map);
+            assert!(!expected.is_empty(), "seed {seed}: no frontier to compare");
+            assert_eq!(map.frontier(), expected, "seed {seed}");
+        }
     }
 
     #[test]
