@@ -248,18 +248,18 @@ fn maps_agree(
                 .push((digest, side_of(robot)));
         }
     }
-    let sides: BTreeSet<usize> = by_component.values().flatten().map(|(_, s)| *s).collect();
-    let equal = |members: &Vec<(u64, usize)>| members.iter().all(|(d, _)| *d == members[0].0);
-    let spans = |members: &Vec<(u64, usize)>| {
-        sides
-            .iter()
-            .all(|side| members.iter().any(|(_, s)| s == side))
-    };
     if by_component.values().map(Vec::len).sum::<usize>() == 1 {
         return true;
     }
-    let members: Vec<&Vec<(u64, usize)>> = by_component.values().filter(|m| m.len() > 1).collect();
-    members.iter().all(|m| equal(m)) && members.iter().any(|m| spans(m))
+    let sides: BTreeSet<usize> = by_component.values().flatten().map(|(_, s)| *s).collect();
+    let groups: Vec<&Vec<(u64, usize)>> = by_component.values().filter(|m| m.len() > 1).collect();
+    let equal = |group: &[(u64, usize)]| group.iter().all(|(d, _)| *d == group[0].0);
+    let spans = |group: &[(u64, usize)]| {
+        sides
+            .iter()
+            .all(|side| group.iter().any(|(_, s)| s == side))
+    };
+    groups.iter().all(|g| equal(g)) && groups.iter().any(|g| spans(g))
 }
 
 #[cfg(test)]
